@@ -1,0 +1,53 @@
+# helm-cli developer tasks. Every target creates .venv first, so a fresh clone needs only Python 3.11.
+PYTHON ?= python3
+VENV := .venv
+BIN := $(VENV)/bin
+HELM_BENCHMARKS ?= ../shared/benchmarks/ipc
+export HELM_BENCHMARKS
+
+.PHONY: install install-test demo test lint types pytest bench fmt clean
+
+$(BIN)/python:
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install -q --upgrade pip
+
+# base install: what a user of the tool needs
+$(VENV)/.base: pyproject.toml | $(BIN)/python
+	$(BIN)/python -m pip install -q -e .
+	touch $@
+
+# test extras: pytest, hypothesis, pytest-benchmark, mypy, ruff
+$(VENV)/.test: pyproject.toml | $(BIN)/python
+	$(BIN)/python -m pip install -q -e '.[test]'
+	touch $@ $(VENV)/.base
+
+# dev extras: test extras plus the optional GPL planners (separate processes, via unified-planning)
+install: pyproject.toml | $(BIN)/python
+	$(BIN)/python -m pip install -q -e '.[dev]'
+	touch $(VENV)/.test $(VENV)/.base
+
+demo: $(VENV)/.base
+	$(BIN)/helm-cli validate domains/rover-battery.pddl problems/rover-battery.pddl plans/rover-battery.plan foils/rover-battery-direct.plan || test $$? -eq 1
+	$(BIN)/helm-cli explain domains/rover-battery.pddl problems/rover-battery.pddl foils/rover-battery-direct.plan --plan plans/rover-battery.plan --lattice domains/rover-battery-levels.toml
+
+lint: $(VENV)/.test
+	$(BIN)/ruff check helm_cli tests benchmarks scripts
+	$(BIN)/ruff format --check helm_cli tests benchmarks scripts
+
+types: $(VENV)/.test
+	$(BIN)/mypy --strict helm_cli
+
+pytest: $(VENV)/.test
+	$(BIN)/pytest
+
+test: lint types pytest
+
+bench: $(VENV)/.test
+	$(BIN)/pytest benchmarks --benchmark-enable --benchmark-only --benchmark-columns=min,median,mean,ops,rounds -p no:randomly
+
+fmt: $(VENV)/.test
+	$(BIN)/ruff format helm_cli tests benchmarks scripts
+	$(BIN)/ruff check --fix helm_cli tests benchmarks scripts
+
+clean:
+	rm -rf $(VENV) .pytest_cache .mypy_cache .ruff_cache .benchmarks

@@ -1,0 +1,80 @@
+"""What every command shares: exit codes, options, error reporting and output."""
+
+from __future__ import annotations
+
+import functools
+import json
+import sys
+import traceback
+from collections.abc import Callable
+from enum import IntEnum
+from typing import Any, ParamSpec
+
+import click
+from rich.console import Console
+
+from helm_cli.errors import HelmError
+from helm_cli.semantics.validation import Semantics
+
+P = ParamSpec("P")
+
+
+class ExitCode(IntEnum):
+    OK = 0  # valid / explained
+    NEGATIVE = 1  # some plan invalid, nothing to explain, no explanation
+    BAD_INPUT = 2  # a file or option is wrong: one-line error, no traceback
+    TIMEOUT = 3  # resource limit hit before optimality was proven
+    INTERNAL = 4  # a bug in helm-cli: says so and shows the traceback
+
+
+def stdout() -> Console:
+    return Console(highlight=False, soft_wrap=True)
+
+
+def stderr() -> Console:
+    return Console(stderr=True, highlight=False, soft_wrap=True)
+
+
+def report_error(error: HelmError) -> None:
+    where = f"{error.location}: " if error.location else ""
+    click.echo(f"error: {where}{error.message}", err=True)
+    if error.hint:
+        click.echo(f"  hint: {error.hint}", err=True)
+
+
+def handle_errors(command: Callable[P, int]) -> Callable[P, None]:
+    """Turn a command's return value into its exit code and HelmErrors into exit 2."""
+
+    @functools.wraps(command)
+    def wrapper(*args: P.args, **kwargs: P.kwargs) -> None:
+        try:
+            code = command(*args, **kwargs)
+        except HelmError as error:
+            report_error(error)
+            sys.exit(ExitCode.BAD_INPUT)
+        except (click.exceptions.Exit, click.ClickException, KeyboardInterrupt):
+            raise
+        except Exception:
+            click.echo("internal error: helm-cli hit a bug; please report it with this traceback:", err=True)
+            click.echo(traceback.format_exc(), err=True)
+            sys.exit(ExitCode.INTERNAL)
+        sys.exit(int(code))
+
+    return wrapper
+
+
+def emit_json(document: dict[str, Any]) -> None:
+    click.echo(json.dumps(document, indent=2, sort_keys=False))
+
+
+semantics_option = click.option(
+    "--semantics",
+    type=click.Choice([s.value for s in Semantics]),
+    default=Semantics.NOOP.value,
+    show_default=True,
+    help="noop: a failed precondition leaves the state unchanged (the paper's); "
+    "strict: the plan fails there (PDDL/VAL).",
+)
+json_option = click.option("--json", "as_json", is_flag=True, help="Print one JSON document, nothing else.")
+
+existing_file = click.Path(exists=False, dir_okay=False, path_type=str)

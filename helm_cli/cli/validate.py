@@ -1,0 +1,37 @@
+"""`helm-cli validate DOMAIN PROBLEM PLAN...`"""
+
+from __future__ import annotations
+
+import click
+
+from helm_cli.cli.common import ExitCode, emit_json, existing_file, handle_errors, json_option, semantics_option, stdout
+from helm_cli.compiling.compiled import CompiledTask, compile_plan
+from helm_cli.loading.load import load_task
+from helm_cli.loading.plans import read_plan
+from helm_cli.render.validation import validation_text, validations_json
+from helm_cli.semantics.validation import Semantics, validate
+
+
+@click.command("validate")
+@click.argument("domain", type=existing_file)
+@click.argument("problem", type=existing_file)
+@click.argument("plans", nargs=-1, required=True, type=existing_file)
+@semantics_option
+@json_option
+@handle_errors
+def validate_command(domain: str, problem: str, plans: tuple[str, ...], semantics: str, as_json: bool) -> int:
+    """Validate plans: exit 0 when all are valid, 1 when some are not, 2 on bad input."""
+    compiled = CompiledTask(load_task(domain, problem))
+    mode = Semantics(semantics)
+    results = []
+    for path in plans:
+        plan = read_plan(path)
+        actions = compile_plan(compiled, plan)
+        results.append(validate(compiled, actions, mode, path, plan.declared_cost))
+    if as_json:
+        emit_json(validations_json(results))
+    else:
+        console = stdout()
+        for result in results:
+            console.print(validation_text(result), end="")
+    return ExitCode.OK if all(r.valid for r in results) else ExitCode.NEGATIVE

@@ -1,0 +1,1 @@
+"""Compiling: atoms interned to bit positions, ground actions to integer masks, on demand."""

@@ -1,0 +1,191 @@
+"""The compiled task: states are Python ints, ground actions are masks.
+
+Atoms are interned to bit positions as they are first met (initial state, goal, then each ground
+action compiled from a plan step), so validating a plan never needs the full grounding. Every
+predicate keeps the mask of its interned atoms, and a set of predicates is itself a bitmask over
+the domain's predicate order: projecting a state onto a model that drops ``Λ`` is one AND with
+the complement of :meth:`CompiledTask.atoms_of`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
+
+from helm_cli.errors import PDDLSemanticError, SourceLocation
+from helm_cli.loading.plans import Plan, check_plan
+from helm_cli.loading.task import ActionSchema, GroundAtom, Task, atom_text
+
+
+@dataclass(frozen=True, slots=True)
+class GroundAction:
+    """A ground action; ``keep`` is ``~delete`` so progression is ``(s & keep) | add``."""
+
+    schema: ActionSchema
+    args: tuple[str, ...]
+    pre_pos: int
+    pre_neg: int
+    add: int
+    delete: int
+    keep: int
+    equalities_hold: bool
+    cost: float
+    pre_predicates: int  # bitmask over predicates occurring in the precondition
+
+    @property
+    def name(self) -> str:
+        return self.schema.name
+
+    def text(self) -> str:
+        return "(" + " ".join((self.schema.name, *self.args)) + ")"
+
+    def applicable(self, state: int) -> bool:
+        return (
+            self.equalities_hold
+            and state & self.pre_pos == self.pre_pos
+            and not state & self.pre_neg
+        )
+
+
+class CompiledTask:
+    """Interning tables and the ground-action cache of one task."""
+
+    def __init__(self, task: Task) -> None:
+        self.task = task
+        self.predicates: tuple[str, ...] = task.domain.predicate_order
+        self.predicate_index = {p: i for i, p in enumerate(self.predicates)}
+        self.atoms: list[GroundAtom] = []
+        self.atom_index: dict[GroundAtom, int] = {}
+        self._predicate_atoms = [0] * len(self.predicates)
+        self._actions: dict[tuple[str, tuple[str, ...]], GroundAction] = {}
+        self.version = 0  # bumps whenever an atom is interned: caches of atom masks key on it
+        self.init = self.mask(task.problem.init)
+        self.goal_pos = self.mask(a for a, positive in task.problem.goal if positive)
+        self.goal_neg = self.mask(a for a, positive in task.problem.goal if not positive)
+        self.goal_predicates = self.predicate_mask(a[0] for a, _ in task.problem.goal)
+
+    # atoms -----------------------------------------------------------------
+    def intern(self, atom: GroundAtom) -> int:
+        index = self.atom_index.get(atom)
+        if index is None:
+            index = len(self.atoms)
+            self.atoms.append(atom)
+            self.atom_index[atom] = index
+            self._predicate_atoms[self.predicate_index[atom[0]]] |= 1 << index
+            self.version += 1
+        return index
+
+    def mask(self, atoms: Iterable[GroundAtom]) -> int:
+        result = 0
+        for atom in atoms:
+            result |= 1 << self.intern(atom)
+        return result
+
+    def atoms_in(self, mask: int) -> list[GroundAtom]:
+        out = []
+        while mask:
+            low = mask & -mask
+            out.append(self.atoms[low.bit_length() - 1])
+            mask ^= low
+        return out
+
+    def texts(self, mask: int) -> list[str]:
+        return [atom_text(a) for a in self.atoms_in(mask)]
+
+    # predicates --------------------------------------------------------------
+    def predicate_mask(self, names: Iterable[str]) -> int:
+        result = 0
+        for name in names:
+            result |= 1 << self.predicate_index[name]
+        return result
+
+    def predicate_names(self, mask: int) -> tuple[str, ...]:
+        return tuple(p for i, p in enumerate(self.predicates) if mask >> i & 1)
+
+    def atoms_of(self, predicates: int) -> int:
+        """The mask of every interned atom over the predicates in ``predicates``."""
+        result, i = 0, 0
+        while predicates:
+            if predicates & 1:
+                result |= self._predicate_atoms[i]
+            predicates >>= 1
+            i += 1
+        return result
+
+    # actions -----------------------------------------------------------------
+    def ground(self, name: str, args: Sequence[str]) -> GroundAction:
+        """Compile ``(name args...)``; the caller has checked name, arity and argument types."""
+        key = (name, tuple(args))
+        cached = self._actions.get(key)
+        if cached is not None:
+            return cached
+        schema = self.task.domain.actions[name]
+        binding = {p.name: a for p, a in zip(schema.params, args, strict=True)}
+
+        def sub(terms: tuple[str, ...]) -> tuple[str, ...]:
+            return tuple(binding.get(t, t) for t in terms)
+
+        pre_pos = self.mask((lit.atom.predicate, *sub(lit.atom.args)) for lit in schema.pre if lit.positive)
+        pre_neg = self.mask(
+            (lit.atom.predicate, *sub(lit.atom.args)) for lit in schema.pre if not lit.positive
+        )
+        add = self.mask((a.predicate, *sub(a.args)) for a in schema.add)
+        delete = self.mask((a.predicate, *sub(a.args)) for a in schema.delete)
+        equalities_hold = all(
+            (binding.get(e.left, e.left) == binding.get(e.right, e.right)) == e.positive
+            for e in schema.equalities
+        )
+        action = GroundAction(
+            schema=schema,
+            args=key[1],
+            pre_pos=pre_pos,
+            pre_neg=pre_neg,
+            add=add,
+            delete=delete,
+            keep=~delete,
+            equalities_hold=equalities_hold,
+            cost=self._cost(schema, sub),
+            pre_predicates=self.predicate_mask(lit.atom.predicate for lit in schema.pre),
+        )
+        self._actions[key] = action
+        return action
+
+    def _cost(self, schema: ActionSchema, sub: object) -> float:
+        if not self.task.domain.uses_action_costs:
+            return 1.0
+        term = schema.cost
+        if term is None:
+            return 0.0
+        if term.constant is not None:
+            return term.constant
+        assert term.function is not None
+        key = (term.function, *sub(term.args))  # type: ignore[operator]
+        value = self.task.problem.function_values.get(key)
+        if value is None:
+            raise PDDLSemanticError(
+                f"action cost {atom_text(key)} of '{schema.name}' has no value in the problem",
+                SourceLocation(self.task.problem.file),
+                f"add (= {atom_text(key)} N) to the problem's :init",
+            )
+        return value
+
+    def unmet(self, action: GroundAction, state: int) -> list[tuple[GroundAtom, bool]]:
+        """The precondition literals of ``action`` that do not hold in ``state`` (atom, polarity)."""
+        missing = [(a, True) for a in self.atoms_in(action.pre_pos & ~state)]
+        missing += [(a, False) for a in self.atoms_in(action.pre_neg & state)]
+        return missing
+
+    def unmet_equalities(self, action: GroundAction) -> list[str]:
+        binding = {p.name: a for p, a in zip(action.schema.params, action.args, strict=True)}
+        out = []
+        for e in action.schema.equalities:
+            left, right = binding.get(e.left, e.left), binding.get(e.right, e.right)
+            if (left == right) != e.positive:
+                out.append(("" if e.positive else "(not ") + f"(= {left} {right})" + ("" if e.positive else ")"))
+        return out
+
+
+def compile_plan(compiled: CompiledTask, plan: Plan) -> tuple[GroundAction, ...]:
+    """Check ``plan`` against the task and compile its steps (each distinct action once)."""
+    check_plan(compiled.task, plan)
+    return tuple(compiled.ground(step.name, step.args) for step in plan.steps)

@@ -1,0 +1,323 @@
+"""`pddl` AST → our :class:`Domain` and :class:`Problem`, with the checks `pddl` does not make.
+
+`pddl` 0.5 accepts undeclared predicates, wrong arities, undeclared variables and ill-typed
+arguments. Each check here raises a :class:`PDDLSemanticError` that points at the symbol in the
+user's file, found through the positioned S-expression tree.
+"""
+
+from __future__ import annotations
+
+import copy
+from collections.abc import Iterable, Iterator
+from dataclasses import dataclass
+from typing import Any
+
+from helm_cli.errors import PDDLSemanticError, SourceLocation
+from helm_cli.loading.sexpr import SList, Token, find_token
+from helm_cli.loading.task import (
+    ROOT_TYPE,
+    ActionSchema,
+    AtomSchema,
+    CostTerm,
+    Domain,
+    EqualitySchema,
+    GroundAtom,
+    LiteralSchema,
+    PredicateSig,
+    Problem,
+    TypedName,
+    is_subtype,
+)
+
+
+@dataclass(frozen=True)
+class Locator:
+    """Finds source positions for names that the `pddl` AST no longer positions."""
+
+    file: str
+    define: SList
+
+    def section(self, keyword: str, name: str | None = None) -> SList | None:
+        for child in self.define.lists():
+            if child.head == keyword:
+                second = child.items[1] if len(child.items) > 1 else None
+                if name is None or (isinstance(second, Token) and second.text == name):
+                    return child
+        return None
+
+    def token(self, scope: SList | None, text: str) -> SourceLocation:
+        token = find_token(scope, text) or find_token(self.define, text)
+        if token is None:
+            return SourceLocation(self.file, scope.line, scope.column) if scope else SourceLocation(self.file)
+        return SourceLocation(self.file, token.line, token.column)
+
+    def atom(self, scope: SList | None, predicate: str, args: tuple[str, ...]) -> SourceLocation:
+        """The first list in ``scope`` that reads ``(predicate args...)``, else one headed by it."""
+        candidates = [node for node in (scope.walk() if scope else iter(())) if node.head == predicate]
+        for node in candidates:
+            if tuple(t.text for t in node.items[1:] if isinstance(t, Token)) == args:
+                return SourceLocation(self.file, node.line, node.column)
+        if candidates:
+            return SourceLocation(self.file, candidates[0].line, candidates[0].column)
+        return self.token(scope, predicate)
+
+
+def _types_of(term: Any) -> tuple[str, ...]:
+    tags = sorted(str(t) for t in getattr(term, "type_tags", ()) or ())
+    return tuple(tags) if tags else (ROOT_TYPE,)
+
+
+def _flatten_and(formula: Any) -> Iterator[Any]:
+    from pddl.logic.base import And
+
+    if formula is None:
+        return
+    if isinstance(formula, And):
+        for operand in formula.operands:
+            yield from _flatten_and(operand)
+    else:
+        yield formula
+
+
+class DomainBuilder:
+    def __init__(self, ast: Any, locator: Locator) -> None:
+        self.ast = ast
+        self.loc = locator
+        self.parent: dict[str, str] = {
+            str(k): (str(v) if v is not None else ROOT_TYPE) for k, v in (ast.types or {}).items()
+        }
+        self.predicates: dict[str, PredicateSig] = {}
+        self.constants = {str(c.name): _types_of(c)[0] for c in ast.constants}
+
+    def relocated(self, locator: Locator) -> DomainBuilder:
+        """The same checks, pointing into another file (the problem's)."""
+        other = copy.copy(self)
+        other.loc = locator
+        return other
+
+    def build(self) -> Domain:
+        order = self._predicate_order()
+        for pred in sorted(self.ast.predicates, key=lambda p: order.get(str(p.name), 0)):
+            params = tuple(TypedName(str(t.name), _types_of(t)) for t in pred.terms)
+            for param in params:
+                self._check_types(param.types, self.loc.section(":predicates"))
+            self.predicates[str(pred.name)] = PredicateSig(str(pred.name), params, order.get(str(pred.name), 0))
+        functions = {str(f.name): len(f.terms) for f in (self.ast.functions or {})}
+        actions = {str(a.name): self._action(a) for a in self.ast.actions}
+        requirements = frozenset(str(r) for r in self.ast.requirements)
+        return Domain(
+            name=str(self.ast.name),
+            file=self.loc.file,
+            requirements=requirements,
+            parent=self.parent,
+            constants=self.constants,
+            predicates=self.predicates,
+            functions=functions,
+            actions=dict(sorted(actions.items(), key=lambda kv: kv[1].line)),
+            uses_action_costs="total-cost" in functions,
+        )
+
+    def _predicate_order(self) -> dict[str, int]:
+        """Declaration order and line of each predicate (the AST keeps them in a set)."""
+        section = self.loc.section(":predicates")
+        order: dict[str, int] = {}
+        for node in section.lists() if section else ():
+            if node.items and isinstance(node.items[0], Token):
+                order.setdefault(node.items[0].text, node.line)
+        return order
+
+    def _check_types(self, types: Iterable[str], scope: SList | None) -> None:
+        for t in types:
+            if t != ROOT_TYPE and t not in self.parent:
+                raise PDDLSemanticError(
+                    f"unknown type '{t}'", self.loc.token(scope, t), "declare it in (:types ...)"
+                )
+
+    def _compatible(self, actual: tuple[str, ...], wanted: tuple[str, ...]) -> bool:
+        return any(is_subtype(self.parent, a, w) for a in actual for w in wanted)
+
+    def _action(self, action: Any) -> ActionSchema:
+        name = str(action.name)
+        scope = self.loc.section(":action", name)
+        params = tuple(TypedName(str(v.name), _types_of(v)) for v in action.parameters)
+        for param in params:
+            self._check_types(param.types, scope)
+        variables = {f"?{p.name}": p.types for p in params}
+        pre: list[LiteralSchema] = []
+        equalities: list[EqualitySchema] = []
+        for part in _flatten_and(action.precondition):
+            literal = self._literal(part, name, scope, variables, "precondition")
+            if isinstance(literal, EqualitySchema):
+                equalities.append(literal)
+            else:
+                pre.append(literal)
+        add: list[AtomSchema] = []
+        delete: list[AtomSchema] = []
+        cost: CostTerm | None = None
+        for part in _flatten_and(action.effect):
+            if type(part).__name__ == "Increase":
+                cost = self._cost(part, scope, variables)
+                continue
+            literal = self._literal(part, name, scope, variables, "effect")
+            if isinstance(literal, EqualitySchema):
+                raise PDDLSemanticError(
+                    "equality cannot be an effect", self.loc.token(scope, "="), "remove it from :effect"
+                )
+            (add if literal.positive else delete).append(literal.atom)
+        return ActionSchema(
+            name=name,
+            params=tuple(TypedName(f"?{p.name}", p.types) for p in params),
+            pre=tuple(dict.fromkeys(pre)),
+            equalities=tuple(dict.fromkeys(equalities)),
+            add=tuple(dict.fromkeys(add)),
+            delete=tuple(dict.fromkeys(delete)),
+            cost=cost,
+            line=scope.line if scope else 0,
+        )
+
+    def _term(self, term: Any, action: str, scope: SList | None, variables: dict[str, tuple[str, ...]]) -> tuple[str, tuple[str, ...]]:
+        from pddl.logic.terms import Variable
+
+        if isinstance(term, Variable):
+            text = f"?{term.name}"
+            if text not in variables:
+                raise PDDLSemanticError(
+                    f"undeclared variable '{text}' in action '{action}'",
+                    self.loc.token(scope, text),
+                    f"add '{text}' to the :parameters of '{action}'",
+                )
+            return text, variables[text]
+        text = str(term.name)
+        if text not in self.constants:
+            raise PDDLSemanticError(
+                f"unknown constant '{text}' in action '{action}'",
+                self.loc.token(scope, text),
+                "declare it in (:constants ...) or use a parameter",
+            )
+        return text, (self.constants[text],)
+
+    def _literal(self, part: Any, action: str, scope: SList | None, variables: dict[str, tuple[str, ...]], where: str) -> LiteralSchema | EqualitySchema:
+        from pddl.logic.base import Not
+        from pddl.logic.predicates import EqualTo, Predicate
+
+        positive = True
+        if isinstance(part, Not):
+            positive, part = False, part.argument
+        if isinstance(part, EqualTo):
+            left, _ = self._term(part.left, action, scope, variables)
+            right, _ = self._term(part.right, action, scope, variables)
+            return EqualitySchema(left, right, positive)
+        if not isinstance(part, Predicate):
+            raise PDDLSemanticError(
+                f"unsupported {where} element '{part}' in action '{action}'",
+                self.loc.token(scope, str(part).split()[0].strip("(")),
+                "use a conjunction of literals",
+            )
+        args = tuple(self._term(t, action, scope, variables) for t in part.terms)
+        atom = AtomSchema(str(part.name), tuple(a for a, _ in args))
+        self.check_atom(atom.predicate, [t for _, t in args], atom.args, scope, f"action '{action}'")
+        return LiteralSchema(atom, positive)
+
+    def check_atom(self, predicate: str, arg_types: list[tuple[str, ...]], args: tuple[str, ...], scope: SList | None, context: str) -> None:
+        sig = self.predicates.get(predicate)
+
+        def where() -> SourceLocation:  # only on error: locating walks the section
+            return self.loc.atom(scope, predicate, args)
+
+        if sig is None:
+            declared = ", ".join(self.predicates) or "none"
+            raise PDDLSemanticError(
+                f"undeclared predicate '{predicate}' in {context}",
+                where(),
+                f"declare it in (:predicates ...); declared: {declared}",
+            )
+        if sig.arity != len(args):
+            raise PDDLSemanticError(
+                f"predicate '{predicate}' takes {sig.arity} argument(s), {len(args)} given in {context}",
+                where(),
+                f"declared as ({predicate}{''.join(' ' + p.name for p in sig.params)})",
+            )
+        for i, (actual, param) in enumerate(zip(arg_types, sig.params, strict=True)):
+            if not self._compatible(actual, param.types):
+                raise PDDLSemanticError(
+                    f"argument {i + 1} of '{predicate}' in {context} is '{args[i]}' of type "
+                    f"{'/'.join(actual)}, but '{predicate}' expects {'/'.join(param.types)}",
+                    where(),
+                    "fix the argument or the predicate's declared type",
+                )
+
+    def _cost(self, part: Any, scope: SList | None, variables: dict[str, tuple[str, ...]]) -> CostTerm:
+        from pddl.logic.functions import NumericFunction, NumericValue
+
+        amount = part.operands[1]
+        if isinstance(amount, NumericValue):
+            return CostTerm(constant=float(amount.value))
+        if isinstance(amount, NumericFunction):
+            fname = str(amount.name)
+            args = []
+            for term in amount.terms:
+                args.append(self._term(term, "cost", scope, variables)[0])
+            return CostTerm(function=fname, args=tuple(args))
+        raise PDDLSemanticError(  # structure.py rejects arithmetic first; keep a clear fallback
+            f"unsupported action cost '{amount}'", self.loc.token(scope, "increase"), "use a number or a static function"
+        )
+
+
+def build_problem(ast: Any, domain: Domain, locator: Locator, builder: DomainBuilder) -> Problem:
+    from pddl.logic.base import Not
+    from pddl.logic.functions import EqualTo as FunctionEqualTo
+    from pddl.logic.predicates import Predicate
+
+    objects: dict[str, str] = {}
+    for obj in ast.objects:
+        t = _types_of(obj)[0]
+        builder._check_types((t,), locator.section(":objects"))
+        objects[str(obj.name)] = t
+    known = {**domain.constants, **objects}
+    init_scope = locator.section(":init")
+    goal_scope = locator.section(":goal")
+
+    def ground(pred: Any, scope: SList | None, context: str) -> GroundAtom:
+        args = tuple(str(t.name) for t in pred.terms)
+        for arg in args:
+            if arg not in known:
+                raise PDDLSemanticError(
+                    f"unknown object '{arg}' in {context}",
+                    locator.token(scope, arg),
+                    "declare it in (:objects ...) of the problem or (:constants ...) of the domain",
+                )
+        builder.check_atom(str(pred.name), [(known[a],) for a in args], args, scope, context)
+        return (str(pred.name), *args)
+
+    init: set[GroundAtom] = set()
+    values: dict[GroundAtom, float] = {}
+    for fact in ast.init:
+        if isinstance(fact, FunctionEqualTo):
+            function, value = fact.operands
+            values[(str(function.name), *(str(t.name) for t in function.terms))] = float(value.value)
+        elif isinstance(fact, Predicate):
+            init.add(ground(fact, init_scope, "the initial state"))
+    goal: list[tuple[GroundAtom, bool]] = []
+    for part in _flatten_and(ast.goal):
+        positive = not isinstance(part, Not)
+        inner = part.argument if isinstance(part, Not) else part
+        if not isinstance(inner, Predicate):
+            raise PDDLSemanticError(
+                f"unsupported goal element '{part}'", locator.token(goal_scope, "(") , "use a conjunction of literals"
+            )
+        goal.append((ground(inner, goal_scope, "the goal"), positive))
+    if str(ast.domain_name) != domain.name:
+        raise PDDLSemanticError(
+            f"problem is for domain '{ast.domain_name}', but the domain file defines '{domain.name}'",
+            locator.token(locator.section(":domain"), str(ast.domain_name)),
+            "pass the matching domain file",
+        )
+    return Problem(
+        name=str(ast.name),
+        file=locator.file,
+        domain_name=str(ast.domain_name),
+        objects=objects,
+        init=frozenset(init),
+        goal=tuple(dict.fromkeys(goal)),
+        function_values=values,
+    )

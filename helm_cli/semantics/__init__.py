@@ -1,0 +1,1 @@
+"""Semantics: progression under both execution semantics, and plan validity."""
