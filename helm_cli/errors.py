@@ -69,6 +69,6 @@ class PlanFormatError(HelmError):
 
 
 class OptionError(HelmError):
-    """A command-line value (predicate list, lattice file, cost file, ...) that does not fit the task."""
+    """A command-line value (predicates, lattice, cost file, ...) that does not fit the task."""
 
     kind = "option"

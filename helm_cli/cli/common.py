@@ -8,7 +8,7 @@ import sys
 import traceback
 from collections.abc import Callable
 from enum import IntEnum
-from typing import Any, ParamSpec
+from typing import Any, ParamSpec, TypeVar
 
 import click
 from rich.console import Console
@@ -17,6 +17,7 @@ from helm_cli.errors import HelmError
 from helm_cli.semantics.validation import Semantics
 
 P = ParamSpec("P")
+R = TypeVar("R")
 
 
 class ExitCode(IntEnum):
@@ -55,7 +56,10 @@ def handle_errors(command: Callable[P, int]) -> Callable[P, None]:
         except (click.exceptions.Exit, click.ClickException, KeyboardInterrupt):
             raise
         except Exception:
-            click.echo("internal error: helm-cli hit a bug; please report it with this traceback:", err=True)
+            click.echo(
+                "internal error: helm-cli hit a bug; please report it with this traceback:",
+                err=True,
+            )
             click.echo(traceback.format_exc(), err=True)
             sys.exit(ExitCode.INTERNAL)
         sys.exit(int(code))
@@ -75,6 +79,47 @@ semantics_option = click.option(
     help="noop: a failed precondition leaves the state unchanged (the paper's); "
     "strict: the plan fails there (PDDL/VAL).",
 )
-json_option = click.option("--json", "as_json", is_flag=True, help="Print one JSON document, nothing else.")
+json_option = click.option(
+    "--json", "as_json", is_flag=True, help="Print one JSON document, nothing else."
+)
 
 existing_file = click.Path(exists=False, dir_okay=False, path_type=str)
+
+
+def lattice_options(command: Callable[P, R]) -> Callable[P, R]:
+    """ℙ options and --lattice, shared by lattice, abstract and explain."""
+    decorators = [
+        click.option(
+            "--abstract", "abstract", metavar="P1,P2,...", help="Abstractable predicates ℙ."
+        ),
+        click.option(
+            "--abstract-file", type=existing_file, help="ℙ from a file, one predicate per line."
+        ),
+        click.option(
+            "--abstract-random",
+            type=float,
+            metavar="FRACTION",
+            help="ℙ: this fraction of the domain's predicates, picked with --seed.",
+        ),
+        click.option(
+            "--seed", type=int, default=0, show_default=True, help="Seed for --abstract-random."
+        ),
+        click.option(
+            "--lattice",
+            "lattice_file",
+            type=existing_file,
+            help="Custom lattice: TOML with [levels.NAME] unknown = [...].",
+        ),
+    ]
+    for decorator in reversed(decorators):
+        command = decorator(command)
+    return command
+
+
+conflict_budget_option = click.option(
+    "--conflict-budget",
+    type=int,
+    default=100_000,
+    show_default=True,
+    help="SAT conflicts allowed per validity check before it is reported undecided (0: no limit).",
+)

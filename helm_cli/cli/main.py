@@ -5,6 +5,10 @@ from __future__ import annotations
 import click
 
 from helm_cli import __version__
+from helm_cli.cli.abstract import abstract_command
+from helm_cli.cli.batch import batch_command
+from helm_cli.cli.explain import explain_command
+from helm_cli.cli.lattice import lattice_command
 from helm_cli.cli.validate import validate_command
 
 
@@ -14,7 +18,14 @@ def cli() -> None:
     """Explain AI plans to users who know the task at a coarser level of detail (HELM)."""
 
 
-cli.add_command(validate_command)
+for command in (
+    validate_command,
+    lattice_command,
+    abstract_command,
+    explain_command,
+    batch_command,
+):
+    cli.add_command(command)
 
 
 def main() -> None:

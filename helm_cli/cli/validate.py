@@ -4,7 +4,15 @@ from __future__ import annotations
 
 import click
 
-from helm_cli.cli.common import ExitCode, emit_json, existing_file, handle_errors, json_option, semantics_option, stdout
+from helm_cli.cli.common import (
+    ExitCode,
+    emit_json,
+    existing_file,
+    handle_errors,
+    json_option,
+    semantics_option,
+    stdout,
+)
 from helm_cli.compiling.compiled import CompiledTask, compile_plan
 from helm_cli.loading.load import load_task
 from helm_cli.loading.plans import read_plan
@@ -19,7 +27,9 @@ from helm_cli.semantics.validation import Semantics, validate
 @semantics_option
 @json_option
 @handle_errors
-def validate_command(domain: str, problem: str, plans: tuple[str, ...], semantics: str, as_json: bool) -> int:
+def validate_command(
+    domain: str, problem: str, plans: tuple[str, ...], semantics: str, as_json: bool
+) -> int:
     """Validate plans: exit 0 when all are valid, 1 when some are not, 2 on bad input."""
     compiled = CompiledTask(load_task(domain, problem))
     mode = Semantics(semantics)

@@ -125,7 +125,9 @@ class CompiledTask:
         def sub(terms: tuple[str, ...]) -> tuple[str, ...]:
             return tuple(binding.get(t, t) for t in terms)
 
-        pre_pos = self.mask((lit.atom.predicate, *sub(lit.atom.args)) for lit in schema.pre if lit.positive)
+        pre_pos = self.mask(
+            (lit.atom.predicate, *sub(lit.atom.args)) for lit in schema.pre if lit.positive
+        )
         pre_neg = self.mask(
             (lit.atom.predicate, *sub(lit.atom.args)) for lit in schema.pre if not lit.positive
         )
@@ -170,7 +172,7 @@ class CompiledTask:
         return value
 
     def unmet(self, action: GroundAction, state: int) -> list[tuple[GroundAtom, bool]]:
-        """The precondition literals of ``action`` that do not hold in ``state`` (atom, polarity)."""
+        """Precondition literals of ``action`` that do not hold in ``state``: (atom, polarity)."""
         missing = [(a, True) for a in self.atoms_in(action.pre_pos & ~state)]
         missing += [(a, False) for a in self.atoms_in(action.pre_neg & state)]
         return missing
@@ -181,7 +183,11 @@ class CompiledTask:
         for e in action.schema.equalities:
             left, right = binding.get(e.left, e.left), binding.get(e.right, e.right)
             if (left == right) != e.positive:
-                out.append(("" if e.positive else "(not ") + f"(= {left} {right})" + ("" if e.positive else ")"))
+                out.append(
+                    ("" if e.positive else "(not ")
+                    + f"(= {left} {right})"
+                    + ("" if e.positive else ")")
+                )
         return out
 
 

@@ -14,6 +14,7 @@ from typing import Any
 
 from helm_cli.errors import PDDLSemanticError, SourceLocation
 from helm_cli.loading.sexpr import SList, Token, find_token
+from helm_cli.loading.structure import typed_items
 from helm_cli.loading.task import (
     ROOT_TYPE,
     ActionSchema,
@@ -48,18 +49,45 @@ class Locator:
     def token(self, scope: SList | None, text: str) -> SourceLocation:
         token = find_token(scope, text) or find_token(self.define, text)
         if token is None:
-            return SourceLocation(self.file, scope.line, scope.column) if scope else SourceLocation(self.file)
+            return (
+                SourceLocation(self.file, scope.line, scope.column)
+                if scope
+                else SourceLocation(self.file)
+            )
         return SourceLocation(self.file, token.line, token.column)
 
-    def atom(self, scope: SList | None, predicate: str, args: tuple[str, ...]) -> SourceLocation:
+    def atom_node(self, scope: SList | None, predicate: str, args: tuple[str, ...]) -> SList | None:
         """The first list in ``scope`` that reads ``(predicate args...)``, else one headed by it."""
-        candidates = [node for node in (scope.walk() if scope else iter(())) if node.head == predicate]
+        candidates = [
+            node for node in (scope.walk() if scope else iter(())) if node.head == predicate
+        ]
         for node in candidates:
             if tuple(t.text for t in node.items[1:] if isinstance(t, Token)) == args:
-                return SourceLocation(self.file, node.line, node.column)
-        if candidates:
-            return SourceLocation(self.file, candidates[0].line, candidates[0].column)
-        return self.token(scope, predicate)
+                return node
+        return candidates[0] if candidates else None
+
+    def atom(self, scope: SList | None, predicate: str, args: tuple[str, ...]) -> SourceLocation:
+        node = self.atom_node(scope, predicate, args)
+        if node is None:
+            return self.token(scope, predicate)
+        return SourceLocation(self.file, node.line, node.column)
+
+    def argument(
+        self, scope: SList | None, predicate: str, args: tuple[str, ...], index: int
+    ) -> SourceLocation:
+        """The ``index``-th (0-based) argument token of the atom, else the atom's ``(``."""
+        node = self.atom_node(scope, predicate, args)
+        item = node.items[index + 1] if node is not None and index + 1 < len(node.items) else None
+        if isinstance(item, Token):
+            return SourceLocation(self.file, item.line, item.column)
+        return self.atom(scope, predicate, args)
+
+    def type_token(self, scope: SList | None, type_name: str) -> SourceLocation:
+        """Where ``type_name`` is used as a type (after ``-``) in the typed list ``scope``."""
+        for token, is_type in typed_items(scope.items[1:] if scope else []):
+            if is_type and token.text == type_name:
+                return SourceLocation(self.file, token.line, token.column)
+        return self.token(scope, type_name)
 
 
 def _types_of(term: Any) -> tuple[str, ...]:
@@ -100,8 +128,10 @@ class DomainBuilder:
         for pred in sorted(self.ast.predicates, key=lambda p: order.get(str(p.name), 0)):
             params = tuple(TypedName(str(t.name), _types_of(t)) for t in pred.terms)
             for param in params:
-                self._check_types(param.types, self.loc.section(":predicates"))
-            self.predicates[str(pred.name)] = PredicateSig(str(pred.name), params, order.get(str(pred.name), 0))
+                self._check_types(param.types, None, "(:predicates ...)")
+            self.predicates[str(pred.name)] = PredicateSig(
+                str(pred.name), params, order.get(str(pred.name), 0)
+            )
         functions = {str(f.name): len(f.terms) for f in (self.ast.functions or {})}
         actions = {str(a.name): self._action(a) for a in self.ast.actions}
         requirements = frozenset(str(r) for r in self.ast.requirements)
@@ -126,11 +156,14 @@ class DomainBuilder:
                 order.setdefault(node.items[0].text, node.line)
         return order
 
-    def _check_types(self, types: Iterable[str], scope: SList | None) -> None:
+    def _check_types(self, types: Iterable[str], scope: SList | None, where: str) -> None:
         for t in types:
             if t != ROOT_TYPE and t not in self.parent:
+                declared = ", ".join(self.parent) or "none"
                 raise PDDLSemanticError(
-                    f"unknown type '{t}'", self.loc.token(scope, t), "declare it in (:types ...)"
+                    f"unknown type '{t}' in {where}",
+                    self.loc.type_token(scope, t),
+                    f"declare it in (:types ...) of the domain; declared: {declared}",
                 )
 
     def _compatible(self, actual: tuple[str, ...], wanted: tuple[str, ...]) -> bool:
@@ -141,7 +174,7 @@ class DomainBuilder:
         scope = self.loc.section(":action", name)
         params = tuple(TypedName(str(v.name), _types_of(v)) for v in action.parameters)
         for param in params:
-            self._check_types(param.types, scope)
+            self._check_types(param.types, None, f"the parameters of action '{name}'")
         variables = {f"?{p.name}": p.types for p in params}
         pre: list[LiteralSchema] = []
         equalities: list[EqualitySchema] = []
@@ -161,7 +194,9 @@ class DomainBuilder:
             literal = self._literal(part, name, scope, variables, "effect")
             if isinstance(literal, EqualitySchema):
                 raise PDDLSemanticError(
-                    "equality cannot be an effect", self.loc.token(scope, "="), "remove it from :effect"
+                    "equality cannot be an effect",
+                    self.loc.token(scope, "="),
+                    "remove it from :effect",
                 )
             (add if literal.positive else delete).append(literal.atom)
         return ActionSchema(
@@ -175,7 +210,9 @@ class DomainBuilder:
             line=scope.line if scope else 0,
         )
 
-    def _term(self, term: Any, action: str, scope: SList | None, variables: dict[str, tuple[str, ...]]) -> tuple[str, tuple[str, ...]]:
+    def _term(
+        self, term: Any, action: str, scope: SList | None, variables: dict[str, tuple[str, ...]]
+    ) -> tuple[str, tuple[str, ...]]:
         from pddl.logic.terms import Variable
 
         if isinstance(term, Variable):
@@ -196,7 +233,14 @@ class DomainBuilder:
             )
         return text, (self.constants[text],)
 
-    def _literal(self, part: Any, action: str, scope: SList | None, variables: dict[str, tuple[str, ...]], where: str) -> LiteralSchema | EqualitySchema:
+    def _literal(
+        self,
+        part: Any,
+        action: str,
+        scope: SList | None,
+        variables: dict[str, tuple[str, ...]],
+        where: str,
+    ) -> LiteralSchema | EqualitySchema:
         from pddl.logic.base import Not
         from pddl.logic.predicates import EqualTo, Predicate
 
@@ -215,10 +259,19 @@ class DomainBuilder:
             )
         args = tuple(self._term(t, action, scope, variables) for t in part.terms)
         atom = AtomSchema(str(part.name), tuple(a for a, _ in args))
-        self.check_atom(atom.predicate, [t for _, t in args], atom.args, scope, f"action '{action}'")
+        self.check_atom(
+            atom.predicate, [t for _, t in args], atom.args, scope, f"action '{action}'"
+        )
         return LiteralSchema(atom, positive)
 
-    def check_atom(self, predicate: str, arg_types: list[tuple[str, ...]], args: tuple[str, ...], scope: SList | None, context: str) -> None:
+    def check_atom(
+        self,
+        predicate: str,
+        arg_types: list[tuple[str, ...]],
+        args: tuple[str, ...],
+        scope: SList | None,
+        context: str,
+    ) -> None:
         sig = self.predicates.get(predicate)
 
         def where() -> SourceLocation:  # only on error: locating walks the section
@@ -233,20 +286,23 @@ class DomainBuilder:
             )
         if sig.arity != len(args):
             raise PDDLSemanticError(
-                f"predicate '{predicate}' takes {sig.arity} argument(s), {len(args)} given in {context}",
+                f"predicate '{predicate}' takes {sig.arity} argument(s), {len(args)} given "
+                f"in {context}",
                 where(),
-                f"declared as ({predicate}{''.join(' ' + p.name for p in sig.params)})",
+                f"declared as {_signature(sig)}",
             )
         for i, (actual, param) in enumerate(zip(arg_types, sig.params, strict=True)):
             if not self._compatible(actual, param.types):
                 raise PDDLSemanticError(
                     f"argument {i + 1} of '{predicate}' in {context} is '{args[i]}' of type "
-                    f"{'/'.join(actual)}, but '{predicate}' expects {'/'.join(param.types)}",
-                    where(),
-                    "fix the argument or the predicate's declared type",
+                    f"{' or '.join(actual)}, but '{predicate}' expects {' or '.join(param.types)}",
+                    self.loc.argument(scope, predicate, args, i),
+                    f"declared as {_signature(sig)}; fix the argument or the declared type",
                 )
 
-    def _cost(self, part: Any, scope: SList | None, variables: dict[str, tuple[str, ...]]) -> CostTerm:
+    def _cost(
+        self, part: Any, scope: SList | None, variables: dict[str, tuple[str, ...]]
+    ) -> CostTerm:
         from pddl.logic.functions import NumericFunction, NumericValue
 
         amount = part.operands[1]
@@ -259,8 +315,19 @@ class DomainBuilder:
                 args.append(self._term(term, "cost", scope, variables)[0])
             return CostTerm(function=fname, args=tuple(args))
         raise PDDLSemanticError(  # structure.py rejects arithmetic first; keep a clear fallback
-            f"unsupported action cost '{amount}'", self.loc.token(scope, "increase"), "use a number or a static function"
+            f"unsupported action cost '{amount}'",
+            self.loc.token(scope, "increase"),
+            "use a number or a static function",
         )
+
+
+def _signature(sig: PredicateSig) -> str:
+    """``(at ?r - rover ?w - waypoint)``: how the predicate reads in (:predicates ...)."""
+    params = "".join(
+        f" ?{p.name}" + (f" - {' or '.join(p.types)}" if p.types != (ROOT_TYPE,) else "")
+        for p in sig.params
+    )
+    return f"({sig.name}{params})"
 
 
 def build_problem(ast: Any, domain: Domain, locator: Locator, builder: DomainBuilder) -> Problem:
@@ -268,24 +335,52 @@ def build_problem(ast: Any, domain: Domain, locator: Locator, builder: DomainBui
     from pddl.logic.functions import EqualTo as FunctionEqualTo
     from pddl.logic.predicates import Predicate
 
+    if str(ast.domain_name) != domain.name:
+        raise PDDLSemanticError(
+            f"problem is for domain '{ast.domain_name}', but the domain file defines "
+            f"'{domain.name}'",
+            locator.token(locator.section(":domain"), str(ast.domain_name)),
+            "pass the matching domain file",
+        )
     objects: dict[str, str] = {}
+    objects_scope = locator.section(":objects")
     for obj in ast.objects:
         t = _types_of(obj)[0]
-        builder._check_types((t,), locator.section(":objects"))
+        builder._check_types((t,), objects_scope, "(:objects ...)")
         objects[str(obj.name)] = t
     known = {**domain.constants, **objects}
     init_scope = locator.section(":init")
     goal_scope = locator.section(":goal")
 
-    def ground(pred: Any, scope: SList | None, context: str) -> GroundAtom:
-        args = tuple(str(t.name) for t in pred.terms)
-        for arg in args:
+    def check_objects(name: str, args: tuple[str, ...], scope: SList | None, context: str) -> None:
+        for i, arg in enumerate(args):
             if arg not in known:
                 raise PDDLSemanticError(
                     f"unknown object '{arg}' in {context}",
-                    locator.token(scope, arg),
+                    locator.argument(scope, name, args, i),
                     "declare it in (:objects ...) of the problem or (:constants ...) of the domain",
                 )
+
+    def check_function(name: str, args: tuple[str, ...]) -> None:
+        arity = domain.functions.get(name)
+        if arity is None:
+            declared = ", ".join(domain.functions) or "none"
+            raise PDDLSemanticError(
+                f"undeclared function '{name}' in the initial state",
+                locator.atom(init_scope, name, args),
+                f"declare it in (:functions ...) of the domain; declared: {declared}",
+            )
+        if arity != len(args):
+            raise PDDLSemanticError(
+                f"function '{name}' takes {arity} argument(s), {len(args)} given "
+                "in the initial state",
+                locator.atom(init_scope, name, args),
+                "check the function's declaration in (:functions ...) of the domain",
+            )
+
+    def ground(pred: Any, scope: SList | None, context: str) -> GroundAtom:
+        args = tuple(str(t.name) for t in pred.terms)
+        check_objects(str(pred.name), args, scope, context)
         builder.check_atom(str(pred.name), [(known[a],) for a in args], args, scope, context)
         return (str(pred.name), *args)
 
@@ -294,7 +389,10 @@ def build_problem(ast: Any, domain: Domain, locator: Locator, builder: DomainBui
     for fact in ast.init:
         if isinstance(fact, FunctionEqualTo):
             function, value = fact.operands
-            values[(str(function.name), *(str(t.name) for t in function.terms))] = float(value.value)
+            fname, fargs = str(function.name), tuple(str(t.name) for t in function.terms)
+            check_function(fname, fargs)
+            check_objects(fname, fargs, init_scope, "the initial state")
+            values[(fname, *fargs)] = float(value.value)
         elif isinstance(fact, Predicate):
             init.add(ground(fact, init_scope, "the initial state"))
     goal: list[tuple[GroundAtom, bool]] = []
@@ -303,15 +401,11 @@ def build_problem(ast: Any, domain: Domain, locator: Locator, builder: DomainBui
         inner = part.argument if isinstance(part, Not) else part
         if not isinstance(inner, Predicate):
             raise PDDLSemanticError(
-                f"unsupported goal element '{part}'", locator.token(goal_scope, "(") , "use a conjunction of literals"
+                f"unsupported goal element '{part}'",
+                locator.token(goal_scope, "("),
+                "use a conjunction of literals",
             )
         goal.append((ground(inner, goal_scope, "the goal"), positive))
-    if str(ast.domain_name) != domain.name:
-        raise PDDLSemanticError(
-            f"problem is for domain '{ast.domain_name}', but the domain file defines '{domain.name}'",
-            locator.token(locator.section(":domain"), str(ast.domain_name)),
-            "pass the matching domain file",
-        )
     return Problem(
         name=str(ast.name),
         file=locator.file,

@@ -2,6 +2,10 @@
 
 `pddl` 0.5 sets ``sys.tracebacklimit = 0`` while it parses and leaves it there when the parse
 fails, which would hide tracebacks of real bugs later in the same process; we restore it.
+
+Lark reports where parsing stopped and which terminals it wanted; we name the whole offending
+symbol, say what was expected in PDDL words, and add what the positioned reader knows about
+unbalanced parentheses, which is the most common cause.
 """
 
 from __future__ import annotations
@@ -14,6 +18,11 @@ from helm_cli.errors import PDDLSemanticError, PDDLSyntaxError, SourceLocation
 from helm_cli.loading import sexpr
 
 _QUOTED = re.compile(r"'([^'\s]+)'")
+_REQUIREMENT = re.compile(r"(:[a-z][a-z-]*)")
+_SYNTAX_HINT = "this is not valid PDDL here; compare with the PDDL 3.1 grammar"
+_END = {"$END", "<END-OF-FILE>", "<EOF>"}
+_WORDS = {"NAME": "a name", "NUMBER": "a number"}
+_MAX_EXPECTED = 6
 
 
 def _parse(parser: Any, text: str, file: str) -> Any:
@@ -21,7 +30,7 @@ def _parse(parser: Any, text: str, file: str) -> Any:
     try:
         return parser(text)
     except Exception as exc:  # the pddl library raises lark, pddl and plain errors alike
-        raise _translate(exc, text, file) from None
+        raise _translate(exc, text, file, parser) from None
     finally:
         if saved is None:
             if hasattr(sys, "tracebacklimit"):
@@ -30,31 +39,145 @@ def _parse(parser: Any, text: str, file: str) -> Any:
             sys.tracebacklimit = saved
 
 
-def _translate(exc: Exception, text: str, file: str) -> PDDLSyntaxError | PDDLSemanticError:
-    from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput
+def _translate(
+    exc: Exception, text: str, file: str, parser: Any = None
+) -> PDDLSyntaxError | PDDLSemanticError:
+    from lark.exceptions import UnexpectedInput
 
-    if isinstance(exc, UnexpectedEOF):
-        lines = text.splitlines() or [""]
-        location = SourceLocation(file, len(lines), len(lines[-1]) + 1)
-        return PDDLSyntaxError(
-            "unexpected end of file", location, "check that every '(' has a matching ')'"
-        )
     if isinstance(exc, UnexpectedInput):
-        line, column = getattr(exc, "line", 0), getattr(exc, "column", 0)
-        location = SourceLocation(file, max(line, 0), max(column, 0))
-        found = _found_text(exc, text)
-        if isinstance(exc, UnexpectedCharacters):
-            return PDDLSyntaxError(f"unexpected character {found!r}", location, _SYNTAX_HINT)
-        return PDDLSyntaxError(f"unexpected {found!r}", location, _SYNTAX_HINT)
+        return _syntax_error(exc, text, file, _terminal_texts(parser))
     message = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+    roots = sexpr.read(text)
+    requirement = _missing_requirement(exc, message)
+    if requirement is not None:
+        define = roots[0] if roots else None
+        where = (define.section(":requirements") or define) if define else None
+        location = SourceLocation(file, where.line, where.column) if where else SourceLocation(file)
+        return PDDLSemanticError(
+            f"missing requirement '{requirement}'",
+            location,
+            f"add {requirement} to (:requirements ...)",
+        )
     names = _QUOTED.findall(message)
-    root = sexpr.SList(1, 1, 0, items=list(sexpr.read(text)))
+    root = sexpr.SList(1, 1, 0, items=list(roots))
     token = next((t for n in names if (t := sexpr.find_token(root, n)) is not None), None)
     location = SourceLocation(file, token.line, token.column) if token else SourceLocation(file)
     return PDDLSemanticError(message, location, "fix the definition named in the message")
 
 
-_SYNTAX_HINT = "this is not valid PDDL here; compare with the PDDL 3.1 grammar"
+def _missing_requirement(exc: Exception, message: str) -> str | None:
+    """The requirement named by `pddl`'s "missing requirement" errors, which come in two forms."""
+    from pddl.exceptions import PDDLMissingRequirementError
+
+    lowered = message.lower()
+    if isinstance(exc, PDDLMissingRequirementError):
+        match = _REQUIREMENT.search(lowered)
+        return match.group(1) if match else None
+    if "requirement is not specified" in lowered:
+        if lowered.startswith("action costs"):
+            return ":action-costs"
+        if lowered.startswith("typing"):
+            return ":typing"
+    return None
+
+
+def _syntax_error(exc: Any, text: str, file: str, terminals: dict[str, str]) -> PDDLSyntaxError:
+    balance = sexpr.paren_balance(text)
+    counted = _balance_note(balance)
+    token = getattr(exc, "token", None)
+    if getattr(token, "type", None) in _END or getattr(exc, "line", 0) in (0, -1):
+        return _end_of_file(text, file, counted)
+    line, column = int(exc.line), int(exc.column)
+    symbol = sexpr.token_at(text, line, column)
+    found = symbol.text if symbol else _found_text(exc, text)
+    if symbol is not None:
+        line, column = symbol.line, symbol.column
+    location = SourceLocation(file, line, column)
+    expected = _expected(exc, terminals)
+    if expected == ["end of file"]:
+        return PDDLSyntaxError(
+            f"unexpected '{found}' after the end of the (define ...) block{counted}",
+            location,
+            "a file holds one (define ...); remove what follows it, "
+            "or the extra ')' that closes it early",
+        )
+    if found.startswith(":") and "':strips'" in expected:
+        return PDDLSyntaxError(
+            f"unknown requirement '{found}'",
+            location,
+            "helm-cli supports :strips, :typing, :negative-preconditions, :equality and "
+            ":action-costs",
+        )
+    return PDDLSyntaxError(
+        f"unexpected '{found}'{counted}",
+        location,
+        f"expected {_or_list(expected)} here" if expected else _SYNTAX_HINT,
+    )
+
+
+def _end_of_file(text: str, file: str, counted: str) -> PDDLSyntaxError:
+    node = sexpr.unclosed(sexpr.read(text))
+    if node is not None:
+        return PDDLSyntaxError(
+            f"'{_describe(node)}' is never closed{counted}",
+            SourceLocation(file, node.line, node.column),
+            "a ')' is missing somewhere inside it",
+        )
+    lines = text.splitlines() or [""]
+    return PDDLSyntaxError(
+        "unexpected end of file",
+        SourceLocation(file, len(lines), len(lines[-1]) + 1),
+        "the file ends in the middle of a definition",
+    )
+
+
+def _describe(node: sexpr.SList) -> str:
+    words = [item.text for item in node.items[:2] if isinstance(item, sexpr.Token)]
+    if len(words) == 2 and not words[0].startswith(":"):
+        words = words[:1]
+    return "(" + " ".join(words)
+
+
+def _balance_note(balance: int) -> str:
+    if balance > 0:
+        return f" (the file has {balance} more '(' than ')')"
+    if balance < 0:
+        return f" (the file has {-balance} more ')' than '(')"
+    return ""
+
+
+def _terminal_texts(parser: Any) -> dict[str, str]:
+    """Terminal name → how to print it, from the `pddl` parser's Lark grammar."""
+    lark = getattr(parser, "_parser", None)
+    texts: dict[str, str] = {}
+    for terminal in getattr(lark, "terminals", ()) or ():
+        pattern = getattr(terminal, "pattern", None)
+        if pattern is not None and getattr(pattern, "type", None) == "str":
+            texts[str(terminal.name)] = f"'{pattern.value}'"
+    return texts
+
+
+def _expected(exc: Any, terminals: dict[str, str]) -> list[str]:
+    names = getattr(exc, "expected", None) or getattr(exc, "allowed", None) or ()
+    words: set[str] = set()
+    for name in names:
+        name = str(name)
+        if name in _END:
+            words.add("end of file")
+        elif name in _WORDS:
+            words.add(_WORDS[name])
+        elif name in terminals:
+            words.add(terminals[name])
+    # quoted symbols first, then "a name", "a number", "end of file"
+    return sorted(words, key=lambda w: (not w.startswith("'"), w))
+
+
+def _or_list(words: list[str]) -> str:
+    if len(words) > _MAX_EXPECTED:
+        return "one of " + ", ".join(words[:_MAX_EXPECTED]) + ", ..."
+    if len(words) == 1:
+        return words[0]
+    return ", ".join(words[:-1]) + " or " + words[-1]
 
 
 def _found_text(exc: Any, text: str) -> str:

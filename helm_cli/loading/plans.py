@@ -7,15 +7,17 @@ Steps are checked against the task here, so that every error names the plan file
 
 from __future__ import annotations
 
+import contextlib
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
-from helm_cli.errors import PlanFormatError, SourceLocation
+from helm_cli.errors import PDDLSemanticError, PlanFormatError, SourceLocation
 from helm_cli.loading.load import read_text
-from helm_cli.loading.task import Task
+from helm_cli.loading.task import ActionSchema, Task, atom_text
 
 _COST = re.compile(r";\s*cost\s*=\s*([0-9.eE+-]+)")
+_WORD = re.compile(r"\S+")
 _STEP = re.compile(r"^\s*(?:\d+(?:\.\d+)?\s*:\s*)?\((?P<body>[^()]*)\)\s*(?:\[[^\]]*\])?\s*$")
 
 
@@ -25,6 +27,8 @@ class PlanStep:
     args: tuple[str, ...]
     line: int
     column: int
+    # column of the action name, then of each argument (empty when built by hand)
+    word_columns: tuple[int, ...] = field(default=(), compare=False, repr=False)
 
     def text(self) -> str:
         return "(" + " ".join((self.name, *self.args)) + ")"
@@ -49,10 +53,8 @@ def parse_plan_text(text: str, file: str) -> Plan:
         if comment:
             match = _COST.match(";" + comment)
             if match:
-                try:
+                with contextlib.suppress(ValueError):
                     declared = float(match.group(1))
-                except ValueError:
-                    pass
         if not code.strip():
             continue
         match = _STEP.match(code)
@@ -63,13 +65,18 @@ def parse_plan_text(text: str, file: str) -> Plan:
                 SourceLocation(file, number, column),
                 "one ground action per line in parentheses; ';' starts a comment",
             )
-        words = match.group("body").lower().split()
         column = code.index("(") + 1
+        body_start = match.start("body")
+        found = list(_WORD.finditer(match.group("body")))
+        words = [w.group().lower() for w in found]
         if not words:
             raise PlanFormatError(
-                "empty plan step '()'", SourceLocation(file, number, column), "name an action"
+                "empty plan step '()'",
+                SourceLocation(file, number, column),
+                "name an action and its arguments, e.g. (move r1 a b), or delete the line",
             )
-        steps.append(PlanStep(words[0], tuple(words[1:]), number, column))
+        columns = tuple(body_start + w.start() + 1 for w in found)
+        steps.append(PlanStep(words[0], tuple(words[1:]), number, column, columns))
     return Plan(file, tuple(steps), declared)
 
 
@@ -78,7 +85,8 @@ def read_plan(path: str | Path) -> Plan:
 
 
 def check_plan(task: Task, plan: Plan) -> None:
-    """Every step names an action of the domain with the right number of well-typed objects."""
+    """Every step names an action of the domain with the right number of well-typed objects,
+    and the problem gives a value for the step's action cost when that is a function."""
     domain = task.domain
     types = task.object_types
     for index, step in enumerate(plan.steps, start=1):
@@ -87,29 +95,62 @@ def check_plan(task: Task, plan: Plan) -> None:
         if schema is None:
             raise PlanFormatError(
                 f"step {index}: unknown action '{step.name}'",
-                where,
+                _word(plan, step, 0),
                 f"the domain '{domain.name}' has: {', '.join(domain.actions)}",
             )
         if len(step.args) != schema.arity:
-            params = " ".join(p.name for p in schema.params)
             raise PlanFormatError(
                 f"step {index}: '{step.name}' takes {schema.arity} argument(s), "
                 f"{len(step.args)} given",
                 where,
-                f"the action is ({step.name}{' ' + params if params else ''})",
+                f"the action is {_action_signature(schema)}",
             )
         for position, (arg, param) in enumerate(zip(step.args, schema.params, strict=True), 1):
             actual = types.get(arg)
             if actual is None:
                 raise PlanFormatError(
                     f"step {index}: unknown object '{arg}'",
-                    where,
+                    _word(plan, step, position),
                     "objects come from the problem's :objects and the domain's :constants",
                 )
             if not any(domain.is_subtype(actual, t) for t in param.types):
                 raise PlanFormatError(
                     f"step {index}: argument {position} of '{step.name}' ({param.name}) must be "
                     f"{' or '.join(param.types)}, but '{arg}' is {actual}",
-                    where,
-                    "check the order of the arguments",
+                    _word(plan, step, position),
+                    f"check the order of the arguments: {_action_signature(schema)}",
                 )
+        _check_cost_value(task, schema, step, index, where)
+
+
+def _word(plan: Plan, step: PlanStep, index: int) -> SourceLocation:
+    """Where word ``index`` of the step (0: the action name) starts, else the step's ``(``."""
+    if index < len(step.word_columns):
+        return SourceLocation(plan.file, step.line, step.word_columns[index])
+    return SourceLocation(plan.file, step.line, step.column)
+
+
+def _action_signature(schema: ActionSchema) -> str:
+    params = "".join(
+        f" {p.name}" + (f" - {' or '.join(p.types)}" if p.types != ("object",) else "")
+        for p in schema.params
+    )
+    return f"({schema.name}{params})"
+
+
+def _check_cost_value(
+    task: Task, schema: ActionSchema, step: PlanStep, index: int, where: SourceLocation
+) -> None:
+    """A step whose cost ``(f args)`` has no ``(= (f args) N)`` in the problem cannot be costed."""
+    term = schema.cost
+    if not task.domain.uses_action_costs or term is None or term.function is None:
+        return
+    binding = {p.name: a for p, a in zip(schema.params, step.args, strict=True)}
+    key = (term.function, *(binding.get(a, a) for a in term.args))
+    if key not in task.problem.function_values:
+        raise PDDLSemanticError(
+            f"step {index}: the cost {atom_text(key)} of '{step.name}' has no value in "
+            f"{Path(task.problem.file).name}",
+            where,
+            f"add (= {atom_text(key)} N) to the problem's :init",
+        )

@@ -1,8 +1,9 @@
 """A positioned S-expression reader.
 
 The `pddl` library is the parser of record, but its AST keeps no source positions. This reader
-gives every token and list its line and column, so that the checks in :mod:`.check` can point at
-the offending symbol, and the text passes in :mod:`.normalise` can edit tokens in place.
+gives every token and list its line and column, so that the checks in :mod:`.structure` and
+:mod:`.build` can point at the offending symbol, and the text passes in :mod:`.normalise` can
+edit tokens in place.
 """
 
 from __future__ import annotations
@@ -101,3 +102,34 @@ def find_token(root: SList | None, text: str) -> Token | None:
         return None
     wanted = text.lower()
     return next((t for t in root.tokens() if t.text.lower() == wanted), None)
+
+
+def unclosed(roots: list[SList]) -> SList | None:
+    """The innermost list that the text never closes (the missing ``)`` lies inside it)."""
+    found: SList | None = None
+    for root in roots:
+        for node in root.walk():
+            if node.end_offset < 0:
+                found = node
+    return found
+
+
+def paren_balance(text: str) -> int:
+    """How many more ``(`` than ``)`` the text has, outside comments (negative: more ``)``)."""
+    balance = 0
+    for token in tokenize(text):
+        if token.text == "(":
+            balance += 1
+        elif token.text == ")":
+            balance -= 1
+    return balance
+
+
+def token_at(text: str, line: int, column: int) -> Token | None:
+    """The token that starts at, or covers, ``line``:``column``."""
+    for token in tokenize(text):
+        if token.line == line and token.column <= column < token.column + len(token.text):
+            return token
+        if token.line > line:
+            break
+    return None

@@ -1,73 +1,104 @@
 """Checks on the positioned S-expression tree, run before `pddl` sees the text.
 
-Two kinds: features helm-cli does not support (found by use, not by declaration, because real
-domains often declare ``:adl`` and use only STRIPS), and duplicate definitions, which `pddl`
-either accepts silently or rejects without a position.
+Three kinds: features helm-cli does not support (found by use, not by declaration, because real
+domains often declare ``:adl`` and use only STRIPS); duplicate definitions, which `pddl` either
+accepts silently or rejects without a position; and names `pddl` rejects without a position
+(unknown types, unknown constants, cyclic type hierarchies). A file whose parentheses do not
+balance is left alone: its tree is misleading, and the parser reports the syntax error.
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable, Iterator
+
 from helm_cli.errors import PDDLSemanticError, PDDLSyntaxError, SourceLocation, UnsupportedError
 from helm_cli.loading.sexpr import SList, Token
 
-# head of a list → the PDDL requirement that introduces it
-_UNSUPPORTED_HEADS: dict[str, str] = {
-    "forall": ":universal-preconditions",
-    "exists": ":existential-preconditions",
-    "or": ":disjunctive-preconditions",
-    "imply": ":disjunctive-preconditions",
-    "when": ":conditional-effects",
-    "oneof": ":non-deterministic",
-    "<": ":numeric-fluents",
-    ">": ":numeric-fluents",
-    "<=": ":numeric-fluents",
-    ">=": ":numeric-fluents",
-    "assign": ":numeric-fluents",
-    "decrease": ":numeric-fluents",
-    "scale-up": ":numeric-fluents",
-    "scale-down": ":numeric-fluents",
-    "at": ":timed-initial-literals",
-    "preference": ":preferences",
+_ADL_HINT = (
+    "compile it away first (e.g. with one action per case); helm-cli handles STRIPS with "
+    "typing, constants, negative preconditions, equality and action costs"
+)
+_NUMERIC_HINT = (
+    "only action costs are supported: (increase (total-cost) N) or "
+    "(increase (total-cost) (f ?x ...)) with a static function f"
+)
+_TEMPORAL_HINT = "helm-cli explains classical plans: use instantaneous (:action ...) definitions"
+
+# head of a list → (the PDDL requirement that introduces it, hint)
+_UNSUPPORTED_HEADS: dict[str, tuple[str, str]] = {
+    "forall": (":universal-preconditions", _ADL_HINT),
+    "exists": (":existential-preconditions", _ADL_HINT),
+    "or": (":disjunctive-preconditions", _ADL_HINT),
+    "imply": (":disjunctive-preconditions", _ADL_HINT),
+    "when": (":conditional-effects", _ADL_HINT),
+    "oneof": (":non-deterministic", "helm-cli handles deterministic actions only"),
+    "<": (":numeric-fluents", _NUMERIC_HINT),
+    ">": (":numeric-fluents", _NUMERIC_HINT),
+    "<=": (":numeric-fluents", _NUMERIC_HINT),
+    ">=": (":numeric-fluents", _NUMERIC_HINT),
+    "assign": (":numeric-fluents", _NUMERIC_HINT),
+    "decrease": (":numeric-fluents", _NUMERIC_HINT),
+    "scale-up": (":numeric-fluents", _NUMERIC_HINT),
+    "scale-down": (":numeric-fluents", _NUMERIC_HINT),
+    "at": (":timed-initial-literals", _TEMPORAL_HINT),
+    "preference": (":preferences", "remove the preference; helm-cli handles hard goals only"),
 }
-_UNSUPPORTED_SECTIONS: dict[str, str] = {
-    ":derived": ":derived-predicates",
-    ":durative-action": ":durative-actions",
-    ":constraints": ":constraints",
+_UNSUPPORTED_SECTIONS: dict[str, tuple[str, str]] = {
+    ":derived": (
+        ":derived-predicates",
+        "replace the derived predicate by one that the actions add and delete",
+    ),
+    ":durative-action": (":durative-actions", _TEMPORAL_HINT),
+    ":constraints": (":constraints", "remove the constraints; helm-cli handles hard goals only"),
 }
 _ARITHMETIC = {"+", "-", "*", "/"}
-_SUPPORTED_HINT = (
-    "helm-cli supports STRIPS with typing, constants, negative preconditions, equality and "
-    "action costs; compile the feature away first (e.g. with the Fast Downward translator)"
-)
+# lists whose token arguments are not terms (they are left to the parser to judge)
+_CONNECTIVES = {"and", "not", "or", "imply", "forall", "exists", "when", "increase", "decrease"}
+_ROOT_TYPE = "object"
 
 
 def _at(file: str, node: SList | Token) -> SourceLocation:
     return SourceLocation(file, node.line, node.column)
 
 
-def _unsupported(file: str, node: SList | Token, requirement: str, what: str) -> UnsupportedError:
-    return UnsupportedError(
-        f"unsupported: {requirement} ({what}) at {file}:{node.line}",
-        _at(file, node),
-        _SUPPORTED_HINT,
-    )
+def _unsupported(
+    file: str, node: SList | Token, requirement: str, what: str, hint: str
+) -> UnsupportedError:
+    return UnsupportedError(f"{what} is not supported ({requirement})", _at(file, node), hint)
 
 
 def define_block(roots: list[SList], file: str, kind: str) -> SList:
-    """The ``(define ...)`` list; anything else at top level is an error with a position."""
-    if not roots or roots[0].head != "define":
-        where = roots[0] if roots else None
-        location = _at(file, where) if where else SourceLocation(file, 1, 1)
+    """The ``(define (KIND NAME) ...)`` list; anything else is an error with a position."""
+    expected = f"expected '(define ({kind} NAME) ...)'"
+    if not roots:
         raise PDDLSyntaxError(
-            f"expected '(define ({kind} NAME) ...)'",
-            location,
+            f"{expected}, found no '('", SourceLocation(file, 1, 1), f"is this a PDDL {kind} file?"
+        )
+    define = roots[0]
+    if define.head != "define":
+        raise PDDLSyntaxError(
+            f"{expected}, found '{_opening(define)}'",
+            _at(file, define),
             f"is this a PDDL {kind} file?",
         )
-    return roots[0]
+    header = define.items[1] if len(define.items) > 1 else None
+    if isinstance(header, SList) and header.head in {"domain", "problem"} and header.head != kind:
+        other = header.head
+        raise PDDLSyntaxError(
+            f"{expected}, found '(define ({other} ...)': this is a {other} file",
+            _at(file, header),
+            "pass the domain file first, then the problem file",
+        )
+    return define
+
+
+def _opening(node: SList) -> str:
+    first = node.items[0] if node.items else None
+    return "(" + (first.text if isinstance(first, Token) else "")
 
 
 def check_formula(file: str, node: SList, in_init: bool = False) -> None:
-    """Reject quantifiers, disjunction, conditional effects and numeric conditions anywhere below."""
+    """Reject quantifiers, disjunction, conditional effects and numeric conditions below."""
     for sub in node.walk():
         head = sub.head
         if head is None:
@@ -79,28 +110,38 @@ def check_formula(file: str, node: SList, in_init: bool = False) -> None:
             if not (isinstance(second, Token) and _is_number(second.text)):
                 continue
         if head in _UNSUPPORTED_HEADS:
-            raise _unsupported(file, sub, _UNSUPPORTED_HEADS[head], f"'{head}'")
+            requirement, hint = _UNSUPPORTED_HEADS[head]
+            raise _unsupported(file, sub, requirement, f"'{head}'", hint)
         if head == "not" and len(sub.items) == 2 and isinstance(sub.items[1], SList):
             inner = sub.items[1].head
             if inner in {"and", "not"}:
-                raise _unsupported(
-                    file, sub, ":disjunctive-preconditions", "negation of a compound formula"
-                )
+                what = "negation of a conjunction" if inner == "and" else "double negation"
+                raise _unsupported(file, sub, ":disjunctive-preconditions", what, _ADL_HINT)
         if head == "increase":
             _check_increase(file, sub)
         if head == "=" and any(isinstance(item, SList) for item in sub.items[1:]) and not in_init:
-            raise _unsupported(file, sub, ":numeric-fluents", "numeric comparison")
+            raise _unsupported(
+                file, sub, ":numeric-fluents", "numeric comparison '='", _NUMERIC_HINT
+            )
 
 
 def _check_increase(file: str, node: SList) -> None:
     target = node.items[1] if len(node.items) > 1 else None
     if not (isinstance(target, SList) and target.head == "total-cost" and len(target.items) == 1):
-        raise _unsupported(file, node, ":numeric-fluents", "'increase' of a fluent other than total-cost")
+        raise _unsupported(
+            file,
+            node,
+            ":numeric-fluents",
+            "'increase' of a fluent other than total-cost",
+            _NUMERIC_HINT,
+        )
     amount = node.items[2] if len(node.items) > 2 else None
     if isinstance(amount, SList) and amount.head in _ARITHMETIC:
-        raise _unsupported(file, amount, ":numeric-fluents", "arithmetic in an action cost")
+        raise _unsupported(
+            file, amount, ":numeric-fluents", "arithmetic in an action cost", _NUMERIC_HINT
+        )
     if isinstance(amount, Token) and not _is_number(amount.text):
-        raise _unsupported(file, amount, ":numeric-fluents", f"cost '{amount.text}'")
+        raise _unsupported(file, amount, ":numeric-fluents", f"cost '{amount.text}'", _NUMERIC_HINT)
 
 
 def _is_number(text: str) -> bool:
@@ -111,11 +152,18 @@ def _is_number(text: str) -> bool:
     return True
 
 
+def _balanced(define: SList) -> bool:
+    return all(node.end_offset >= 0 for node in define.walk())
+
+
 def check_domain_structure(file: str, define: SList) -> None:
+    if not _balanced(define):
+        return
     for section in define.lists():
         head = section.head or ""
         if head in _UNSUPPORTED_SECTIONS:
-            raise _unsupported(file, section, _UNSUPPORTED_SECTIONS[head], f"'{head}'")
+            requirement, hint = _UNSUPPORTED_SECTIONS[head]
+            raise _unsupported(file, section, requirement, f"'{head}'", hint)
         if head == ":action":
             check_formula(file, section)
             _check_duplicate_params(file, section)
@@ -123,13 +171,19 @@ def check_domain_structure(file: str, define: SList) -> None:
     _check_duplicates(file, define, ":types", _typed_names)
     _check_duplicates(file, define, ":constants", _typed_names)
     _check_duplicate_actions(file, define)
+    _check_type_hierarchy(file, define)
+    _check_types_used(file, define)
+    _check_constants_used(file, define)
 
 
 def check_problem_structure(file: str, define: SList) -> None:
+    if not _balanced(define):
+        return
     for section in define.lists():
         head = section.head or ""
         if head == ":constraints":
-            raise _unsupported(file, section, ":constraints", "':constraints'")
+            requirement, hint = _UNSUPPORTED_SECTIONS[head]
+            raise _unsupported(file, section, requirement, "':constraints'", hint)
         if head == ":init":
             check_formula(file, section, in_init=True)
         if head == ":goal":
@@ -138,32 +192,42 @@ def check_problem_structure(file: str, define: SList) -> None:
 
 
 def _list_heads(section: SList) -> list[Token]:
-    return [item.items[0] for item in section.lists() if item.items and isinstance(item.items[0], Token)]
+    return [
+        item.items[0] for item in section.lists() if item.items and isinstance(item.items[0], Token)
+    ]
+
+
+def typed_items(items: list[Token | SList]) -> Iterator[tuple[Token, bool]]:
+    """Each token of a typed list with whether it is a type (after ``-`` or in ``(either ...)``)."""
+    after_dash = False
+    for item in items:
+        if isinstance(item, Token):
+            if item.text == "-":
+                after_dash = True
+                continue
+            yield item, after_dash
+            after_dash = False
+        else:
+            if after_dash and item.head == "either":
+                for token in item.items[1:]:
+                    if isinstance(token, Token):
+                        yield token, True
+            after_dash = False
 
 
 def _typed_names(section: SList) -> list[Token]:
     """Names declared in a typed list, skipping the types after ``-`` (and ``(either ...)``)."""
-    names: list[Token] = []
-    after_dash = False
-    for item in section.items[1:]:
-        if isinstance(item, Token):
-            if item.text == "-":
-                after_dash = True
-            elif after_dash:
-                after_dash = False
-            else:
-                names.append(item)
-        else:
-            after_dash = False
-    return names
+    return [token for token, is_type in typed_items(section.items[1:]) if not is_type]
 
 
-def _check_duplicates(file: str, define: SList, keyword: str, names_of: object) -> None:
+def _check_duplicates(
+    file: str, define: SList, keyword: str, names_of: Callable[[SList], list[Token]]
+) -> None:
     section = define.section(keyword)
     if section is None:
         return
     seen: dict[str, Token] = {}
-    for token in names_of(section):  # type: ignore[operator]
+    for token in names_of(section):
         first = seen.get(token.text)
         if first is not None:
             what = keyword.lstrip(":").rstrip("s")
@@ -191,24 +255,137 @@ def _check_duplicate_actions(file: str, define: SList) -> None:
                 seen[name.text] = name
 
 
-def _check_duplicate_params(file: str, action: SList) -> None:
+def _parameters(action: SList) -> SList | None:
     items = action.items
-    for i, item in enumerate(items):
-        if isinstance(item, Token) and item.text == ":parameters" and i + 1 < len(items):
-            params = items[i + 1]
-            if isinstance(params, SList):
-                wrapper = SList(params.line, params.column, params.offset, [Token("", 0, 0, 0), *params.items])
-                seen: set[str] = set()
-                for token in _typed_names(wrapper):
-                    if token.text in seen:
-                        raise PDDLSemanticError(
-                            f"duplicate parameter '{token.text}' in action '{_name(action)}'",
-                            _at(file, token),
-                            "each parameter of an action needs its own name",
-                        )
-                    seen.add(token.text)
+    for i, item in enumerate(items[:-1]):
+        following = items[i + 1]
+        if isinstance(item, Token) and item.text == ":parameters" and isinstance(following, SList):
+            return following
+    return None
+
+
+def _check_duplicate_params(file: str, action: SList) -> None:
+    params = _parameters(action)
+    if params is None:
+        return
+    seen: set[str] = set()
+    for token, is_type in typed_items(params.items):
+        if is_type:
+            continue
+        if token.text in seen:
+            raise PDDLSemanticError(
+                f"duplicate parameter '{token.text}' in action '{_name(action)}'",
+                _at(file, token),
+                "each parameter of an action needs its own name",
+            )
+        seen.add(token.text)
 
 
 def _name(action: SList) -> str:
     second = action.items[1] if len(action.items) > 1 else None
     return second.text if isinstance(second, Token) else "?"
+
+
+def _declared_types(define: SList) -> dict[str, Token | None]:
+    """Every type of the domain (declared, or used as a supertype in ``:types``) → where."""
+    types: dict[str, Token | None] = {_ROOT_TYPE: None}
+    section = define.section(":types")
+    for token, _ in typed_items(section.items[1:] if section else []):
+        types.setdefault(token.text, token)
+    return types
+
+
+def _check_type_hierarchy(file: str, define: SList) -> None:
+    section = define.section(":types")
+    if section is None:
+        return
+    parent: dict[str, Token] = {}
+    pending: list[Token] = []
+    for token, is_type in typed_items(section.items[1:]):
+        if is_type:
+            for name in pending:
+                parent.setdefault(name.text, token)
+            pending = []
+        else:
+            pending.append(token)
+    for start in parent:
+        path = [start]
+        current = start
+        while current in parent:
+            current = parent[current].text
+            if current == start:
+                cycle = " -> ".join([*path, start])
+                raise PDDLSemanticError(
+                    f"cyclic type hierarchy: {cycle}",
+                    _at(file, parent[path[-1]]),
+                    "a type cannot be its own supertype; break the cycle in (:types ...)",
+                )
+            if current in path:
+                break
+            path.append(current)
+
+
+def _type_uses(define: SList) -> Iterator[tuple[Token, str]]:
+    """Each type token used outside ``:types``, with the definition it appears in."""
+    constants = define.section(":constants")
+    for token, is_type in typed_items(constants.items[1:] if constants else []):
+        if is_type:
+            yield token, "(:constants ...)"
+    for keyword in (":predicates", ":functions"):
+        section = define.section(keyword)
+        for skeleton in section.lists() if section else ():
+            for token, is_type in typed_items(skeleton.items[1:]):
+                if is_type:
+                    yield token, f"({keyword} ...)"
+    for action in define.lists():
+        params = _parameters(action) if action.head == ":action" else None
+        for token, is_type in typed_items(params.items if params else []):
+            if is_type:
+                yield token, f"the parameters of action '{_name(action)}'"
+
+
+def _check_types_used(file: str, define: SList) -> None:
+    declared = _declared_types(define)
+    for token, where in _type_uses(define):
+        if token.text not in declared:
+            names = ", ".join(t for t in declared if t != _ROOT_TYPE) or "none"
+            raise PDDLSemanticError(
+                f"unknown type '{token.text}' in {where}",
+                _at(file, token),
+                f"declare it in (:types ...); declared: {names}",
+            )
+
+
+def _formula_terms(node: SList) -> Iterator[Token]:
+    """Tokens in argument positions of atoms (and ``=``) anywhere below ``node``."""
+    for sub in node.walk():
+        if sub.head is None or sub.head in _CONNECTIVES:
+            continue
+        for item in sub.items[1:]:
+            if isinstance(item, Token):
+                yield item
+
+
+def _check_constants_used(file: str, define: SList) -> None:
+    section = define.section(":constants")
+    constants = {t.text for t in _typed_names(section)} if section else set()
+    for action in define.lists():
+        if action.head != ":action":
+            continue
+        items = action.items
+        for i, item in enumerate(items[:-1]):
+            body = items[i + 1]
+            if not (isinstance(item, Token) and item.text in {":precondition", ":effect"}):
+                continue
+            if not isinstance(body, SList):
+                continue
+            for token in _formula_terms(body):
+                text = token.text
+                if text.startswith("?") or _is_number(text) or text in constants:
+                    continue
+                raise PDDLSemanticError(
+                    f"unknown constant '{text}' in action '{_name(action)}'",
+                    _at(file, token),
+                    "declare it in (:constants ...), or make it a parameter '?"
+                    f"{text}' of the action",
+                )

@@ -1,0 +1,1 @@
+"""Abstraction: the abstractable predicates ℙ, the lattice of user models, and abstract PDDL."""

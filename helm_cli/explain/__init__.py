@@ -1,0 +1,1 @@
+"""Explanation assembly: from a search result to what the user is told."""

@@ -1,0 +1,197 @@
+"""One explain request, as the command and each batch line give it, and its full pipeline."""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+from helm_cli.abstraction.consistency import (
+    AbstractionResult,
+    Foil,
+    FoilReport,
+    FoilStatus,
+    minimal_abstraction_set,
+)
+from helm_cli.abstraction.lattice import Lattice
+from helm_cli.abstraction.setup import LatticeChoice, build_lattice, load_foils
+from helm_cli.compiling.compiled import CompiledTask, compile_plan
+from helm_cli.costs import COST_MODELS, read_cost_file
+from helm_cli.errors import OptionError, SourceLocation
+from helm_cli.explain.assembly import ExplainedSet, assemble
+from helm_cli.loading.load import load_task
+from helm_cli.loading.plans import read_plan
+from helm_cli.search.problem import ExplanationProblem, SearchResult
+from helm_cli.search.registry import METHODS
+from helm_cli.semantics.abstract import AbstractChecker, Verdict
+from helm_cli.semantics.validation import Semantics, ValidationResult, validate
+
+
+@dataclass(frozen=True)
+class ExplainRequest:
+    domain: str
+    problem: str
+    foils: tuple[str, ...]
+    plan: str | None = None
+    lattice: LatticeChoice = field(default_factory=LatticeChoice)
+    user: str | None = None
+    method: str = "ihs"
+    heuristic: str = ""
+    k: int = 1
+    semantics: str = "noop"
+    cost_model: str = "updates"
+    costs_file: str | None = None
+    timeout: float | None = None
+    conflict_budget: int = 100_000
+
+
+@dataclass(frozen=True)
+class ExplainReport:
+    request: ExplainRequest
+    predicates: tuple[str, ...]  # ℙ
+    costs: dict[str, float]
+    plan: ValidationResult | None
+    abstraction: AbstractionResult
+    models: tuple[tuple[str, tuple[str, ...]], ...]  # the user models explained to: (name, Λ)
+    search: SearchResult | None
+    explanations: tuple[ExplainedSet, ...]
+    stopped: bool  # the timeout or an interrupt ended the search
+    seconds: float
+
+
+class InvalidRobotPlan(OptionError):
+    """The robot's own plan must be valid: explaining foils against a broken plan is meaningless."""
+
+
+def run_explain(request: ExplainRequest, problem_hook: object = None) -> ExplainReport:
+    started = time.monotonic()
+    if request.method not in METHODS:
+        raise OptionError(
+            f"unknown method '{request.method}'", None, f"choose one of: {', '.join(METHODS)}"
+        )
+    if request.k < 1:
+        raise OptionError("-k must be at least 1", None, None)
+    if not request.foils:
+        raise OptionError("no foil given", None, "pass at least one foil plan file")
+    semantics = Semantics(request.semantics)
+    compiled = CompiledTask(load_task(request.domain, request.problem))
+    plan_result = _robot_plan(compiled, request, semantics)
+    lattice = build_lattice(compiled, request.lattice)
+    names = compiled.predicate_names(lattice.predicates)
+    costs = _costs(compiled, request, names)
+    foils = load_foils(compiled, request.foils)
+    checker = AbstractChecker(compiled, semantics, request.conflict_budget)
+    if request.user is not None:
+        abstraction, models = _for_user(lattice, checker, foils, request.user, compiled)
+    else:
+        abstraction = minimal_abstraction_set(lattice, checker, foils)
+        models = abstraction.minimal
+    considered = tuple(f for f in foils if f.name in abstraction.considered)
+    search = None
+    explained: tuple[ExplainedSet, ...] = ()
+    stopped = False
+    if considered and models:
+        index = {p: i for i, p in enumerate(compiled.predicates)}
+        problem = ExplanationProblem(
+            checker,
+            considered,
+            tuple(models),
+            {index[p]: c for p, c in costs.items()},
+            request.timeout,
+        )
+        if callable(problem_hook):
+            problem_hook(problem)
+        search = METHODS[request.method](problem, request.k, request.heuristic)
+        stopped = problem.should_stop()
+        explained = tuple(
+            assemble(compiled, checker, considered, models, lattice, e) for e in search.explanations
+        )
+    return ExplainReport(
+        request=request,
+        predicates=names,
+        costs=costs,
+        plan=plan_result,
+        abstraction=abstraction,
+        models=tuple((lattice.name_of(m, compiled), compiled.predicate_names(m)) for m in models),
+        search=search,
+        explanations=explained,
+        stopped=stopped,
+        seconds=time.monotonic() - started,
+    )
+
+
+def _robot_plan(
+    compiled: CompiledTask, request: ExplainRequest, semantics: Semantics
+) -> ValidationResult | None:
+    if request.plan is None:
+        return None
+    plan = read_plan(request.plan)
+    result = validate(
+        compiled, compile_plan(compiled, plan), semantics, request.plan, plan.declared_cost
+    )
+    if not result.valid:
+        raise InvalidRobotPlan(
+            f"the robot's plan is invalid: {result.reason()}",
+            SourceLocation(request.plan),
+            "run 'helm-cli validate' on it for the details",
+        )
+    return result
+
+
+def _costs(
+    compiled: CompiledTask, request: ExplainRequest, names: tuple[str, ...]
+) -> dict[str, float]:
+    if request.costs_file is not None:
+        return read_cost_file(request.costs_file, compiled.task, names)
+    model = COST_MODELS.get(request.cost_model)
+    if model is None:
+        raise OptionError(
+            f"unknown cost model '{request.cost_model}'",
+            None,
+            f"choose one of: {', '.join(COST_MODELS)}",
+        )
+    return model(compiled.task, names)
+
+
+def _for_user(
+    lattice: Lattice,
+    checker: AbstractChecker,
+    foils: tuple[Foil, ...],
+    user: str,
+    compiled: CompiledTask,
+) -> tuple[AbstractionResult, tuple[int, ...]]:
+    level = next((lv for lv in lattice.levels or () if lv.name == user), None)
+    if level is None:
+        known = ", ".join(lv.name for lv in lattice.levels or ()) or "none (use --lattice FILE)"
+        raise OptionError(f"no expertise level '{user}'", None, f"levels: {known}")
+    reports = []
+    for foil in foils:
+        concrete = checker.check(foil.actions, 0)
+        at_level = checker.check(foil.actions, level.unknown)
+        if concrete.verdict is Verdict.VALID:
+            reports.append(
+                FoilReport(
+                    foil.name,
+                    FoilStatus.VALID_IN_CONCRETE,
+                    "valid in the robot's own model: no explanation can refute it",
+                )
+            )
+        elif at_level.verdict is Verdict.INVALID:
+            reports.append(
+                FoilReport(
+                    foil.name,
+                    FoilStatus.VALID_IN_NO_NODE,
+                    f"already invalid for level '{user}': {at_level.reason}",
+                )
+            )
+        elif Verdict.UNDECIDED in (concrete.verdict, at_level.verdict):
+            reports.append(
+                FoilReport(foil.name, FoilStatus.UNDECIDED, concrete.reason or at_level.reason)
+            )
+        else:
+            reports.append(FoilReport(foil.name, FoilStatus.CONSIDERED, concrete.reason))
+    considered = any(r.status is FoilStatus.CONSIDERED for r in reports)
+    return AbstractionResult(
+        tuple(reports),
+        (level.unknown,) if considered else (),
+        "" if considered else "no foil is left to explain",
+    ), (level.unknown,)

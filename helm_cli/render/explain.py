@@ -1,0 +1,177 @@
+"""`helm-cli explain` results as rich text, JSON (schema ``helm-cli/explain/1``) and Markdown."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from rich.console import Group, RenderableType
+from rich.text import Text
+
+from helm_cli.abstraction.consistency import FoilStatus
+from helm_cli.explain.request import ExplainReport
+from helm_cli.render import number
+from helm_cli.render.validation import validation_json
+
+SCHEMA = "helm-cli/explain/1"
+
+
+def explain_json(report: ExplainReport) -> dict[str, Any]:
+    search = report.search
+    return {
+        "schema": SCHEMA,
+        "domain": report.request.domain,
+        "problem": report.request.problem,
+        "semantics": report.request.semantics,
+        "abstractable_predicates": list(report.predicates),
+        "costs": {p: number(c) for p, c in report.costs.items()},
+        "robot_plan": validation_json(report.plan) if report.plan else None,
+        "explanations": [
+            {
+                "predicates": list(e.explanation.predicates),
+                "cost": number(e.explanation.cost),
+                "size": e.explanation.size,
+                "updates": [
+                    {
+                        "name": u.name,
+                        "kind": u.kind.value,
+                        "action": u.action,
+                        "literal": u.literal,
+                        "sentence": u.sentence(),
+                    }
+                    for u in e.updates
+                ],
+                "foils": [
+                    {
+                        "foil": f.foil,
+                        "model": f.model,
+                        "verdict": f.verdict.value,
+                        "blocked_steps": list(f.blocked_steps),
+                        "unreachable_goals": list(f.unreachable_goals),
+                        "reason": f.reason,
+                    }
+                    for f in e.failures
+                ],
+            }
+            for e in report.explanations
+        ],
+        "excluded_foils": [
+            {"foil": f.foil, "status": f.status.value, "reason": f.reason}
+            for f in report.abstraction.foils
+            if f.status is not FoilStatus.CONSIDERED
+        ],
+        "minimal_abstraction_set": [
+            {"name": name, "unknown": list(unknown)} for name, unknown in report.models
+        ],
+        "method": report.request.method,
+        "heuristic": report.request.heuristic or None,
+        "optimal": bool(search and search.optimal),
+        "status": search.status.value if search else "nothing-to-explain",
+        "stopped": report.stopped,
+        "message": search.message if search else report.abstraction.note,
+        "checks": search.checks if search else 0,
+        "seconds": round(report.seconds, 3),
+    }
+
+
+def explain_text(report: ExplainReport) -> RenderableType:
+    parts: list[RenderableType] = []
+    if report.plan is not None:
+        parts.append(
+            Text(
+                f"robot plan {report.plan.plan}: valid ({report.plan.length} steps, "
+                f"cost {number(report.plan.cost)})"
+            )
+        )
+    for excluded in report.abstraction.foils:
+        if excluded.status is not FoilStatus.CONSIDERED:
+            parts.append(
+                Text(
+                    f"excluded foil {excluded.foil}: {excluded.status.value}: {excluded.reason}",
+                    style="yellow",
+                )
+            )
+    if not report.explanations:
+        parts.append(
+            Text(
+                report.search.message
+                if report.search
+                else f"nothing to explain: {report.abstraction.note}",
+                style="bold",
+            )
+        )
+    for rank, e in enumerate(report.explanations, start=1):
+        ex = e.explanation
+        parts.append(
+            Text(
+                f"\nexplanation {rank}: reveal {', '.join(ex.predicates)} "
+                f"(cost {number(ex.cost)}, size {ex.size})",
+                style="bold",
+            )
+        )
+        for u in e.updates:
+            parts.append(Text(f"  {u.name}: {u.sentence()}"))
+        for f in e.failures:
+            parts.append(
+                Text(
+                    f"  {f.foil} now fails for {f.model}:",
+                    style="green" if f.verdict.value == "invalid" else "red",
+                )
+            )
+            for step in f.blocked_steps:
+                parts.append(Text(f"    {step}"))
+            for goal in f.unreachable_goals:
+                parts.append(Text(f"    goal {goal} cannot be reached"))
+            if not f.blocked_steps and not f.unreachable_goals:
+                parts.append(Text(f"    {f.reason}"))
+    models = "; ".join(
+        f"{name} (unknown: {', '.join(unknown) or 'nothing'})" for name, unknown in report.models
+    )
+    parts.append(Text(f"\nminimal abstraction set: {models or 'empty'}"))
+    if report.search is not None:
+        s = report.search
+        proof = "optimal (proven)" if s.optimal else "not proven optimal"
+        parts.append(
+            Text(f"method {s.method}: {proof}; {s.checks} foil checks; {report.seconds:.2f} s")
+        )
+        if s.message:
+            parts.append(Text(f"  {s.message}"))
+    return Group(*parts)
+
+
+def explain_markdown(report: ExplainReport) -> str:
+    lines = [f"# Explanations for `{report.request.problem}`", ""]
+    for rank, e in enumerate(report.explanations, start=1):
+        ex = e.explanation
+        lines += [
+            f"## {rank}. Reveal {', '.join(f'`{p}`' for p in ex.predicates)} "
+            f"(cost {number(ex.cost)})",
+            "",
+        ]
+        lines += [f"- `{u.name}`: {u.sentence()}" for u in e.updates]
+        lines.append("")
+        for f in e.failures:
+            why = (
+                "; ".join(
+                    [
+                        *f.blocked_steps,
+                        *(f"goal {g} cannot be reached" for g in f.unreachable_goals),
+                    ]
+                )
+                or f.reason
+            )
+            lines.append(f"- **{f.foil}** now fails for {f.model}: {why}")
+        lines.append("")
+    excluded_foils = [f for f in report.abstraction.foils if f.status is not FoilStatus.CONSIDERED]
+    if excluded_foils:
+        lines += (
+            ["## Excluded foils", ""]
+            + [f"- `{f.foil}`: {f.status.value}: {f.reason}" for f in excluded_foils]
+            + [""]
+        )
+    if report.search:
+        lines.append(
+            f"Method `{report.search.method}`, "
+            f"{'optimal' if report.search.optimal else 'not proven optimal'}, "
+            f"{report.seconds:.2f} s."
+        )
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,1 @@
+"""Explanation search: one module per method over the shared :class:`ExplanationProblem`."""

@@ -1,0 +1,91 @@
+"""``ihs``: implicit hitting sets (SEMANTICS.md §6), the exact default.
+
+Keep cores, sets of predicates every explanation must hit, starting from the relevance sets. A
+minimum-cost hitting set ``H`` of the cores (weighted MaxSAT, RC2 from `python-sat`) that
+explains the foils is optimal. Otherwise a pair (foil, Λ) survives ``H``: grow ``S ⊇ H`` to a
+maximal set that leaves the foil possible; by monotonicity every explanation contains a predicate
+of ``rel \\ S``, the new core, disjoint from ``H``, so the loop progresses. Blocking each found
+explanation's supersets and continuing enumerates minimal explanations in cost order (``-k``).
+
+Weights are ``C_p`` scaled to integers, times ``n + 1``, plus 1: the optimum is the cheapest set,
+and among equally cheap ones the smallest, so zero-cost predicates never pad an explanation.
+"""
+
+from __future__ import annotations
+
+from helm_cli.search.problem import ExplanationProblem, Pair, SearchResult
+
+SCALE = 1_000_000  # costs are exact to 6 decimals
+
+
+def _weights(problem: ExplanationProblem) -> dict[int, int]:
+    n = len(problem.candidate_bits)
+    return {b: round(problem.costs[b] * SCALE) * (n + 1) + 1 for b in problem.candidate_bits}
+
+
+def _grow(problem: ExplanationProblem, pair: Pair, hitting: int) -> int:
+    """The core ``rel \\ S`` for a maximal ``S ⊇ H`` that leaves the pair's foil possible."""
+    grown = hitting | ~pair.relevant & problem.candidates
+    for b in sorted(
+        (b for b in problem.candidate_bits if pair.relevant >> b & 1 and not hitting >> b & 1),
+        key=lambda b: (-problem.costs[b], b),
+    ):
+        if problem.should_stop():
+            break
+        if problem.still_valid(pair, grown | 1 << b):
+            grown |= 1 << b
+    return pair.relevant & ~grown
+
+
+def search(problem: ExplanationProblem, k: int = 1, heuristic: str = "") -> SearchResult:
+    from pysat.examples.rc2 import RC2
+    from pysat.formula import WCNF
+
+    var = {b: i + 1 for i, b in enumerate(problem.candidate_bits)}
+    bit_of = {v: b for b, v in var.items()}
+    weights = _weights(problem)
+    formula = WCNF()
+    for b in problem.candidate_bits:
+        formula.append([-var[b]], weight=weights[b])
+    cores = {p.relevant for p in problem.pairs}
+    for core in sorted(cores):
+        formula.append([var[b] for b in problem.candidate_bits if core >> b & 1])
+    found: list[int] = []
+    rounds = 0
+    lower = 0.0
+    with RC2(formula) as solver:
+        while len(found) < k:
+            if problem.should_stop():
+                if not found:
+                    found.append(problem.incumbent())
+                return problem.result(
+                    "ihs", found, False, lower, rounds, "stopped before optimality was proven"
+                )
+            model = solver.compute()
+            if model is None:
+                return problem.result(
+                    "ihs", found, True, lower, rounds, "every minimal explanation was found"
+                )
+            rounds += 1
+            hitting = 0
+            for lit in model:
+                if lit > 0 and lit in bit_of:
+                    hitting |= 1 << bit_of[lit]
+            lower = max(lower, problem.cost(hitting))
+            survivor = problem.first_unrefuted(hitting)
+            if survivor is None:
+                found.append(hitting)
+                solver.add_clause([-var[b] for b in problem.candidate_bits if hitting >> b & 1])
+                continue
+            if problem.undecided:
+                break
+            core = _grow(problem, survivor, hitting)
+            if not core:  # only when a stop interrupted the growth or a check was undecided
+                break
+            solver.add_clause([var[b] for b in problem.candidate_bits if core >> b & 1])
+    if len(found) < k and not found:
+        found.append(problem.incumbent())
+        return problem.result(
+            "ihs", found, False, lower, rounds, "stopped before optimality was proven"
+        )
+    return problem.result("ihs", found, len(found) >= k or not problem.should_stop(), lower, rounds)
