@@ -1,4 +1,4 @@
-"""Benchmark collection (``bench_*.py``) and the UP/helm-cli ratios printed after the table.
+"""Benchmark collection (``bench_*.py``) and baseline/helm-cli ratios printed after the table.
 
 ``make bench`` runs ``pytest benchmarks --benchmark-enable --benchmark-only``; ``python_files``
 in pyproject.toml only names ``test_*.py``, so the hook below collects the ``bench_*.py`` modules.
@@ -16,7 +16,12 @@ import pytest
 
 
 def pytest_collect_file(file_path: Path, parent: pytest.Collector) -> pytest.Module | None:
-    if file_path.suffix == ".py" and file_path.name.startswith("bench_"):
+    # a bench file named on the command line is collected by pytest itself: do not add it twice
+    if (
+        file_path.suffix == ".py"
+        and file_path.name.startswith("bench_")
+        and not parent.session.isinitpath(file_path)
+    ):
         module: pytest.Module = pytest.Module.from_parent(parent, path=file_path)
         return module
     return None
@@ -67,6 +72,6 @@ def ratios(request: pytest.FixtureRequest) -> Ratios:
 def pytest_terminal_summary(terminalreporter: Any, config: pytest.Config) -> None:
     lines = config.stash[_RATIOS].lines()
     if lines:
-        terminalreporter.section("unified-planning / helm-cli")
+        terminalreporter.section("baseline / helm-cli (ratios of medians)")
         for line in lines:
             terminalreporter.write_line(line)

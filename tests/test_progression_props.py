@@ -55,12 +55,14 @@ class Case:
         d, p = self.task.domain, self.task.problem
         lines = [f"constants={dict(d.constants)} objects={list(p.objects)}"]
         lines += [
-            f"  ({s.name} {' '.join(x.name for x in s.params)})" for s in d.predicates.values()
+            "  (" + " ".join((s.name, *(x.name for x in s.params))) + ")"
+            for s in d.predicates.values()
         ]
         for a in d.actions.values():
             params = " ".join(x.name for x in a.params)
             lines.append(
-                f"  action {a.name}({params}) pre={[x.text() for x in (*a.pre, *a.equalities)]}"
+                f"  action {a.name}({params})"
+                f" pre={[x.text() for x in a.pre] + [x.text() for x in a.equalities]}"
                 f" add={[x.as_tuple() for x in a.add]} del={[x.as_tuple() for x in a.delete]}"
                 f" cost={a.cost}"
             )
@@ -86,37 +88,32 @@ def cases(draw: st.DrawFn) -> Case:
         usable = sorted(p for p, sig in predicates.items() if terms or sig.arity == 0)
         if not usable:
             return None
-        return st.sampled_from(usable).flatmap(
-            lambda p: st.tuples(*[st.sampled_from(terms)] * predicates[p].arity).map(
-                lambda args, p=p: AtomSchema(p, args)
-            )
-        )
+
+        def over(p: str) -> st.SearchStrategy[AtomSchema]:
+            args = st.tuples(*[st.sampled_from(terms)] * predicates[p].arity)
+            return st.builds(AtomSchema, st.just(p), args)
+
+        return st.sampled_from(usable).flatmap(over)
 
     actions: dict[str, ActionSchema] = {}
     for i in range(draw(st.integers(1, 3))):
         params = [f"?x{j}" for j in range(draw(st.integers(0, 2)))]
         terms = params + constants
         atom = atoms(terms)
-        literal = None if atom is None else st.builds(LiteralSchema, atom, st.booleans())
-        pre = draw(st.lists(literal, max_size=3)) if literal is not None else []
-        equalities = (
-            draw(
-                st.lists(
-                    st.builds(
-                        EqualitySchema,
-                        st.sampled_from(terms),
-                        st.sampled_from(terms),
-                        st.booleans(),
-                    ),
-                    max_size=1,
-                )
-            )
-            if terms
-            else []
-        )
-        add = draw(st.lists(atom, max_size=3)) if atom is not None else []
-        delete = draw(st.lists(atom, max_size=2)) if atom is not None else []
-        if add and draw(st.booleans()):  # overlapping add and delete of the same atom schema
+        pre: list[LiteralSchema] = []
+        add: list[AtomSchema] = []
+        delete: list[AtomSchema] = []
+        equalities: list[EqualitySchema] = []
+        if atom is not None:
+            pre = draw(st.lists(st.builds(LiteralSchema, atom, st.booleans()), max_size=3))
+            add = draw(st.lists(atom, max_size=3))
+            delete = draw(st.lists(atom, max_size=2))
+        if terms:
+            term = st.sampled_from(terms)
+            equality = st.builds(EqualitySchema, term, term, st.booleans())
+            equalities = draw(st.lists(equality, max_size=1))
+        overlap: bool = draw(st.booleans())
+        if add and overlap:  # delete one of the added atom schemas too
             delete.append(draw(st.sampled_from(add)))
         cost = CostTerm(constant=float(draw(st.integers(0, 3)))) if draw(st.booleans()) else None
         actions[f"a{i}"] = ActionSchema(

@@ -95,14 +95,25 @@ def _types_of(term: Any) -> tuple[str, ...]:
     return tuple(tags) if tags else (ROOT_TYPE,)
 
 
-def _flatten_and(formula: Any) -> Iterator[Any]:
-    from pddl.logic.base import And
+class _AllOrNothing:
+    """Marks that the effects just flattened came from ``(oneof (and EFFECTS) (and))``."""
+
+
+def _flatten_and(formula: Any, all_or_nothing: bool = False) -> Iterator[Any]:
+    """Conjuncts of ``formula``; with ``all_or_nothing``, the "all" branch of a FOND effect too.
+
+    structure.py has already refused every other shape of ``oneof``.
+    """
+    from pddl.logic.base import And, OneOf
 
     if formula is None:
         return
     if isinstance(formula, And):
         for operand in formula.operands:
-            yield from _flatten_and(operand)
+            yield from _flatten_and(operand, all_or_nothing)
+    elif all_or_nothing and isinstance(formula, OneOf):
+        yield _AllOrNothing()
+        yield from _flatten_and(formula.operands[0])
     else:
         yield formula
 
@@ -187,7 +198,11 @@ class DomainBuilder:
         add: list[AtomSchema] = []
         delete: list[AtomSchema] = []
         cost: CostTerm | None = None
-        for part in _flatten_and(action.effect):
+        nondeterministic = False
+        for part in _flatten_and(action.effect, all_or_nothing=True):
+            if isinstance(part, _AllOrNothing):
+                nondeterministic = True
+                continue
             if type(part).__name__ == "Increase":
                 cost = self._cost(part, scope, variables)
                 continue
@@ -208,6 +223,7 @@ class DomainBuilder:
             delete=tuple(dict.fromkeys(delete)),
             cost=cost,
             line=scope.line if scope else 0,
+            nondeterministic=nondeterministic,
         )
 
     def _term(

@@ -29,8 +29,8 @@ def declare_numeric_fluents_for_action_costs(text: str) -> str:
     """`pddl` wants ``:numeric-fluents`` for ``(increase (total-cost) (f ?x))``.
 
     IPC domains declare only ``:action-costs`` for that (woodworking does); it is legal PDDL 3.1.
-    Our own check in :mod:`.structure` still rejects numeric fluents beyond total-cost, so adding the
-    requirement here only lets the parser through.
+    Our own check in :mod:`.structure` still rejects numeric fluents beyond total-cost, so adding
+    the requirement here only lets the parser through.
     """
     reqs = _requirements(text)
     if reqs is None or reqs.end_offset < 0:

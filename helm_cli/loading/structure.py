@@ -97,12 +97,37 @@ def _opening(node: SList) -> str:
     return "(" + (first.text if isinstance(first, Token) else "")
 
 
-def check_formula(file: str, node: SList, in_init: bool = False) -> None:
+def _all_or_nothing(node: SList) -> bool:
+    """``(oneof (and EFFECTS) (and))``: the only non-determinism helm-cli reads (its own FOND)."""
+    items = node.items
+    return (
+        len(items) == 3
+        and isinstance(items[1], SList)
+        and items[1].head == "and"
+        and isinstance(items[2], SList)
+        and items[2].head == "and"
+        and len(items[2].items) == 1
+    )
+
+
+def check_formula(
+    file: str, node: SList, in_init: bool = False, allow_nondeterministic: bool = False
+) -> None:
     """Reject quantifiers, disjunction, conditional effects and numeric conditions below."""
     for sub in node.walk():
         head = sub.head
         if head is None:
             continue
+        if head == "oneof" and allow_nondeterministic:
+            if _all_or_nothing(sub):
+                continue
+            raise _unsupported(
+                file,
+                sub,
+                ":non-deterministic",
+                "'oneof' other than (oneof (and EFFECTS) (and))",
+                "helm-cli reads only the all-or-nothing effects it writes itself",
+            )
         if head == "at" and not in_init:
             continue  # ``at`` is an ordinary predicate name outside :init (rovers uses it)
         if head == "at" and in_init:
@@ -156,7 +181,7 @@ def _balanced(define: SList) -> bool:
     return all(node.end_offset >= 0 for node in define.walk())
 
 
-def check_domain_structure(file: str, define: SList) -> None:
+def check_domain_structure(file: str, define: SList, allow_nondeterministic: bool = False) -> None:
     if not _balanced(define):
         return
     for section in define.lists():
@@ -165,7 +190,7 @@ def check_domain_structure(file: str, define: SList) -> None:
             requirement, hint = _UNSUPPORTED_SECTIONS[head]
             raise _unsupported(file, section, requirement, f"'{head}'", hint)
         if head == ":action":
-            check_formula(file, section)
+            check_formula(file, section, allow_nondeterministic=allow_nondeterministic)
             _check_duplicate_params(file, section)
     _check_duplicates(file, define, ":predicates", _list_heads)
     _check_duplicates(file, define, ":types", _typed_names)

@@ -103,6 +103,8 @@ class ActionSchema:
     delete: tuple[AtomSchema, ...]
     cost: CostTerm | None
     line: int = 0
+    # (oneof (and EFFECTS) (and)): only in abstract FOND domains that helm-cli wrote itself
+    nondeterministic: bool = False
 
     @property
     def arity(self) -> int:

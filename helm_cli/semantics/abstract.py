@@ -110,7 +110,7 @@ class AbstractChecker:
                 action.pre_neg & visible,
                 action.add & visible,
                 action.delete & visible,
-                bool(action.pre_predicates & lam),
+                bool(action.pre_predicates & lam) or action.schema.nondeterministic,
             )
             self._steps[key] = step
         return step
