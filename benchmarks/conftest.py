@@ -33,6 +33,11 @@ class Ratios:
 
     medians: dict[str, float] = field(default_factory=dict)
     pairs: list[tuple[str, str, str]] = field(default_factory=list)
+    notes: list[str] = field(default_factory=list)
+
+    def note(self, line: str) -> None:
+        """A line printed after the ratios (counts and outcomes that are not times)."""
+        self.notes.append(line)
 
     def record(self, name: str, benchmark: Any) -> None:
         """Keep ``benchmark``'s median under ``name`` (nothing when benchmarking is disabled)."""
@@ -53,7 +58,7 @@ class Ratios:
                     f"{label}: {slower} {a * 1e6:,.1f} us / {faster} {b * 1e6:,.1f} us"
                     f" = {a / b:,.1f}x (medians)"
                 )
-        return out
+        return out + self.notes
 
 
 _RATIOS = pytest.StashKey[Ratios]()

@@ -9,6 +9,7 @@ costs; predicates it does not name keep their ``updates`` cost.
 
 from __future__ import annotations
 
+import math
 import tomllib
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
@@ -146,9 +147,16 @@ def read_cost_file(path: str | Path, task: Task, predicates: Sequence[str]) -> d
                 where,
                 f"the domain '{task.domain.name}' has: {', '.join(task.domain.predicate_order)}",
             )
-        if isinstance(value, bool) or not isinstance(value, int | float) or value < 0:
+        if (
+            isinstance(value, bool)
+            or not isinstance(value, int | float)
+            or not math.isfinite(value)
+            or value < 0
+        ):
             raise OptionError(
-                f"cost of '{key}' must be a non-negative number, got {value!r}", where, None
+                f"cost of '{key}' must be a finite non-negative number, got {value!r}",
+                where,
+                None,
             )
         if name in costs:
             costs[name] = float(value)

@@ -175,7 +175,13 @@ class Reference:
 def reference(task: Task, plan: Sequence[Step], strict: bool) -> Reference:
     state = frozenset(task.problem.init)
     failures: list[tuple[int, frozenset[str]]] = []
-    cost = 0.0
+    cost = 0.0  # the plan's cost as written: every step counts, applied or not
+    for name, _ in plan:
+        schema = task.domain.actions[name]
+        if task.domain.uses_action_costs:
+            cost += (schema.cost.constant or 0.0) if schema.cost else 0.0
+        else:
+            cost += 1.0
     for index, (name, args) in enumerate(plan, start=1):
         schema = task.domain.actions[name]
         binding = dict(zip((p.name for p in schema.params), args, strict=True))
@@ -186,10 +192,6 @@ def reference(task: Task, plan: Sequence[Step], strict: bool) -> Reference:
         def ground(atom: AtomSchema) -> GroundAtom:
             return (atom.predicate, *map(term, atom.args))
 
-        if task.domain.uses_action_costs:
-            cost += (schema.cost.constant or 0.0) if schema.cost else 0.0
-        else:
-            cost += 1.0
         unmet = {
             literal_text(ground(lit.atom), lit.positive)
             for lit in schema.pre
@@ -256,5 +258,4 @@ def test_bitmask_progression_matches_frozenset_reference(case: Case) -> None:
         else:
             assert tuple(f.step for f in result.noop_steps) == tuple(i for i, _ in ref.failures)
             assert [(f.step, frozenset(f.unmet)) for f in result.noop_steps] == list(ref.failures)
-        if not ref.failures:  # every step applied: the cost is the same under both semantics
-            assert result.cost == ref.cost, semantics
+        assert result.cost == ref.cost, semantics

@@ -41,7 +41,8 @@ class FoilReport:
 class AbstractionResult:
     foils: tuple[FoilReport, ...]
     minimal: tuple[int, ...]
-    note: str = ""  # why 𝕄_min is empty, when it is
+    note: str = ""  # why 𝕄_min is empty, or undecided
+    undecided: tuple[int, ...] = ()  # nodes that might belong to 𝕄_min: checks were undecided
 
     @property
     def considered(self) -> tuple[str, ...]:
@@ -77,8 +78,8 @@ def minimal_abstraction_set(
                 report = FoilReport(foil.name, FoilStatus.CONSIDERED, concrete.reason)
                 kept.append(foil)
             elif any(c.verdict is Verdict.UNDECIDED for c in checks.values()):
-                undecided = next(c for c in checks.values() if c.verdict is Verdict.UNDECIDED)
-                report = FoilReport(foil.name, FoilStatus.UNDECIDED, undecided.reason)
+                first = next(c for c in checks.values() if c.verdict is Verdict.UNDECIDED)
+                report = FoilReport(foil.name, FoilStatus.UNDECIDED, first.reason)
             else:
                 top = checks[max(checks, key=lambda n: n.bit_count())]
                 report = FoilReport(
@@ -93,8 +94,23 @@ def minimal_abstraction_set(
         n for n in nodes if all(per_level[f.name][n].verdict is Verdict.VALID for f in kept)
     ]
     maximal = tuple(n for n in consistent if not any(m != n and n & m == n for m in consistent))
+    # a node that may be consistent (no foil proven invalid there) and is not below a consistent
+    # node could belong to 𝕄_min: the answer is then undecided, never a guess
+    maybe = [
+        n
+        for n in nodes
+        if n not in consistent
+        and all(per_level[f.name][n].verdict is not Verdict.INVALID for f in kept)
+        and not any(n & m == n for m in consistent)
+    ]
+    undecided = tuple(n for n in maybe if not any(m != n and n & m == n for m in maybe))
     note = "" if maximal else "no single node of the lattice is consistent with all the foils"
-    return AbstractionResult(tuple(reports), maximal, note)
+    if undecided:
+        note = (
+            f"{len(undecided)} node(s) could not be decided within the SAT budget, so 𝕄_min "
+            "may be incomplete; raise --conflict-budget (0: no limit)"
+        )
+    return AbstractionResult(tuple(reports), maximal, note, undecided)
 
 
 def validity_table(

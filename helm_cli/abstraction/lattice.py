@@ -137,8 +137,16 @@ def read_lattice(path: str | Path, domain: Domain, compiled: CompiledTask) -> La
             )
         for raw in body["unknown"]:
             if not isinstance(raw, str) or raw.lower() not in domain.predicates:
-                check_names(domain, [str(raw)], _line_of(text, file, f'"{raw}"'))
+                quoted = _line_of(text, file, f'"{raw}"')
+                where = quoted if quoted.line else _line_of(text, file, f"'{raw}'")
+                check_names(domain, [str(raw)], where)
         mask = compiled.predicate_mask(check_names(domain, body["unknown"]))
+        if name == CONCRETE and mask:
+            raise OptionError(
+                f"level name '{CONCRETE}' is reserved for the robot's own model",
+                location,
+                "rename the level; the robot's model (nothing unknown) is always in the lattice",
+            )
         if mask in seen:
             warnings.append(f"levels '{seen[mask]}' and '{name}' are the same model")
             continue
@@ -149,13 +157,16 @@ def read_lattice(path: str | Path, domain: Domain, compiled: CompiledTask) -> La
     levels.sort(key=lambda level: (level.unknown.bit_count(), level.name))
     masks = {level.unknown for level in levels}
     for level in levels:
-        for i in range(level.unknown.bit_length()):
-            bit = 1 << i
-            if level.unknown & bit and (level.unknown & ~bit) not in masks:
-                warnings.append(
-                    f"not proposition-conserving: level '{level.name}' has no level below it that "
-                    f"knows '{compiled.predicates[i]}' and nothing else more"
-                )
+        missing = [
+            compiled.predicates[i]
+            for i in range(level.unknown.bit_length())
+            if level.unknown >> i & 1 and (level.unknown & ~(1 << i)) not in masks
+        ]
+        if missing:
+            warnings.append(
+                f"not proposition-conserving: no level is one step more concrete than "
+                f"'{level.name}' by learning {', '.join(missing)}"
+            )
     union = 0
     for level in levels:
         union |= level.unknown

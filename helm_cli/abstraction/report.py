@@ -40,7 +40,12 @@ class LatticeReport:
 
 
 def summary_nodes(lattice: Lattice) -> tuple[int, ...]:
-    """For a lattice too large to list: the robot's model, the top, and the top minus one."""
+    """For a lattice too large to list: the robot's model, the top, and the top minus one; for
+    a custom lattice, the robot's model and the maximal levels (only levels are nodes there)."""
+    if lattice.levels is not None:
+        levels = [level.unknown for level in lattice.levels]
+        maximal = [n for n in levels if not any(m != n and n & m == n for m in levels)]
+        return tuple(dict.fromkeys((0, *maximal)))
     top = lattice.top
     singles = [top & ~(1 << i) for i in range(top.bit_length()) if top >> i & 1]
     return (0, top, *singles)

@@ -136,9 +136,8 @@ def write_abstract(
         f"  (:requirements {' '.join(reqs)})\n"
         + _types_block(task)
         + (f"  (:constants {constants})\n" if constants else "")
-        + "  (:predicates\n"
-        + "\n".join(predicates)
-        + ")\n"
+        # PDDL's grammar wants at least one predicate in the section: omit it when all are dropped
+        + ("  (:predicates\n" + "\n".join(predicates) + ")\n" if predicates else "")
         + functions
         + "\n".join(actions)
         + ")\n"

@@ -41,6 +41,22 @@ _REQUEST = {f.name for f in fields(ExplainRequest)} - {
 }
 
 
+_TYPES: dict[str, tuple[type, ...]] = {
+    **dict.fromkeys(
+        ("domain", "problem", "plan", "abstract", "abstract_file", "lattice", "user", "method"),
+        (str,),
+    ),
+    **dict.fromkeys(("heuristic", "semantics", "cost_model", "costs"), (str,)),
+    **dict.fromkeys(("seed", "k", "conflict_budget"), (int,)),
+    **dict.fromkeys(("abstract_random", "timeout"), (int, float)),
+    "foils": (list,),
+}
+
+
+def _is(value: object, wanted: tuple[type, ...]) -> bool:
+    return not isinstance(value, bool) and isinstance(value, wanted)
+
+
 def parse_line(text: str, base: Path) -> ExplainRequest:
     try:
         data = json.loads(text)
@@ -59,6 +75,11 @@ def parse_line(text: str, base: Path) -> ExplainRequest:
     for key in ("domain", "problem", "foils"):
         if key not in data:
             raise OptionError(f"missing field '{key}'", None, None)
+    for key, value in data.items():
+        wanted = _TYPES.get(key)
+        if value is not None and wanted is not None and not _is(value, wanted):
+            names = " or ".join(t.__name__ for t in wanted)
+            raise OptionError(f"field '{key}' must be {names}, got {value!r}", None, None)
 
     def resolve(value: object) -> str:
         return str(base / str(value))

@@ -28,8 +28,14 @@ class ExitCode(IntEnum):
     INTERNAL = 4  # a bug in helm-cli: says so and shows the traceback
 
 
+PIPE_WIDTH = 160  # rich assumes 80 columns off a terminal; tables need more to stay readable
+
+
 def stdout() -> Console:
-    return Console(highlight=False, soft_wrap=True)
+    console = Console(highlight=False, soft_wrap=True)
+    if not console.is_terminal:
+        console.width = PIPE_WIDTH
+    return console
 
 
 def stderr() -> Console:
@@ -118,7 +124,7 @@ def lattice_options(command: Callable[P, R]) -> Callable[P, R]:
 
 conflict_budget_option = click.option(
     "--conflict-budget",
-    type=int,
+    type=click.IntRange(min=0),
     default=100_000,
     show_default=True,
     help="SAT conflicts allowed per validity check before it is reported undecided (0: no limit).",

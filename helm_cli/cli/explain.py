@@ -29,6 +29,8 @@ from helm_cli.search.registry import DEFAULT_METHOD, METHODS
 
 
 def exit_code(report: ExplainReport) -> ExitCode:
+    if report.abstraction.undecided:
+        return ExitCode.TIMEOUT
     if report.search is None or not report.explanations:
         return ExitCode.TIMEOUT if report.stopped else ExitCode.NEGATIVE
     if report.search.status is SearchStatus.UNDECIDED:

@@ -71,6 +71,8 @@ def lattice_command(
         stdout().print(lattice_text(report))
     if report.result is None:
         return ExitCode.OK
-    if any(f.status is FoilStatus.UNDECIDED for f in report.result.foils):
+    if report.result.undecided or any(
+        f.status is FoilStatus.UNDECIDED for f in report.result.foils
+    ):
         return ExitCode.TIMEOUT
     return ExitCode.OK if report.result.minimal else ExitCode.NEGATIVE

@@ -59,7 +59,10 @@ class CompiledTask:
         self._predicate_atoms = [0] * len(self.predicates)
         self._actions: dict[tuple[str, tuple[str, ...]], GroundAction] = {}
         self.version = 0  # bumps whenever an atom is interned: caches of atom masks key on it
-        self.init = self.mask(task.problem.init)
+        # goal atoms first, then the initial state sorted: bit positions (and so the order of
+        # every listed atom) must not depend on PYTHONHASHSEED
+        self.mask(a for a, _ in task.problem.goal)
+        self.init = self.mask(sorted(task.problem.init))
         self.goal_pos = self.mask(a for a, positive in task.problem.goal if positive)
         self.goal_neg = self.mask(a for a, positive in task.problem.goal if not positive)
         self.goal_predicates = self.predicate_mask(a[0] for a, _ in task.problem.goal)

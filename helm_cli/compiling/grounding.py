@@ -65,11 +65,15 @@ def _ordered(schema: ActionSchema, static: frozenset[str]) -> list[AtomSchema]:
     return sorted(positive, key=lambda a: (a.predicate not in static, -len(a.args)))
 
 
-def _extend(binding: Binding, atom: AtomSchema, args: tuple[str, ...]) -> Binding | None:
+def _extend(
+    binding: Binding, atom: AtomSchema, args: tuple[str, ...], typed: dict[str, frozenset[str]]
+) -> Binding | None:
+    """``binding`` extended so that ``atom`` reads ``args``; parameter types are enforced here
+    because predicates are often declared over a supertype of the action's parameters."""
     out = dict(binding)
     for term, value in zip(atom.args, args, strict=True):
         if term.startswith("?"):
-            if out.setdefault(term, value) != value:
+            if out.setdefault(term, value) != value or value not in typed[term]:
                 return None
         elif term != value:
             return None
@@ -82,6 +86,10 @@ class _Grounder:
         self.static = task.static_predicates
         self.init = task.problem.init
         self.facts = _Facts()
+        self.typed: dict[str, dict[str, frozenset[str]]] = {
+            schema.name: {p.name: frozenset(task.objects_of_type(p.types)) for p in schema.params}
+            for schema in task.domain.actions.values()
+        }
 
     def consistent(self, schema: ActionSchema, binding: Binding) -> bool:
         for eq in schema.equalities:
@@ -110,7 +118,7 @@ class _Grounder:
             return
         first, rest = atoms[0], atoms[1:]
         for args in self.facts.matches(first, binding):
-            extended = _extend(binding, first, args)
+            extended = _extend(binding, first, args, self.typed[schema.name])
             if extended is not None:
                 yield from self.bindings(schema, rest, extended)
 
@@ -131,7 +139,7 @@ class _Grounder:
         seen: dict[tuple[str, tuple[str, ...]], GroundAction] = {}
         rounds = 0
         first = True
-        while delta:
+        while first or delta:  # the first round runs even when the initial state is empty
             rounds += 1
             new_atoms: set[GroundAtom] = set()
             delta_by_pred: dict[str, list[GroundAtom]] = defaultdict(list)
@@ -174,7 +182,7 @@ class _Grounder:
             return
         for i, atom in enumerate(atoms):
             for fact in delta.get(atom.predicate, ()):
-                seed = _extend({}, atom, fact[1:])
+                seed = _extend({}, atom, fact[1:], self.typed[schema.name])
                 if seed is not None:
                     yield from self.bindings(schema, atoms[:i] + atoms[i + 1 :], seed)
 

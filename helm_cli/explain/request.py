@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 from helm_cli.abstraction.consistency import (
@@ -20,6 +21,7 @@ from helm_cli.errors import OptionError, SourceLocation
 from helm_cli.explain.assembly import ExplainedSet, assemble
 from helm_cli.loading.load import load_task
 from helm_cli.loading.plans import read_plan
+from helm_cli.search.astar import HEURISTICS
 from helm_cli.search.problem import ExplanationProblem, SearchResult
 from helm_cli.search.registry import METHODS
 from helm_cli.semantics.abstract import AbstractChecker, Verdict
@@ -62,12 +64,27 @@ class InvalidRobotPlan(OptionError):
     """The robot's own plan must be valid: explaining foils against a broken plan is meaningless."""
 
 
-def run_explain(request: ExplainRequest, problem_hook: object = None) -> ExplainReport:
+def run_explain(
+    request: ExplainRequest, problem_hook: Callable[[ExplanationProblem], None] | None = None
+) -> ExplainReport:
+    """The whole pipeline; ``problem_hook`` sees the search problem first (the CLI's Ctrl-C)."""
     started = time.monotonic()
     if request.method not in METHODS:
         raise OptionError(
             f"unknown method '{request.method}'", None, f"choose one of: {', '.join(METHODS)}"
         )
+    if request.semantics not in {s.value for s in Semantics}:
+        raise OptionError(
+            f"unknown semantics '{request.semantics}'", None, "choose one of: noop, strict"
+        )
+    if request.heuristic and request.heuristic not in HEURISTICS:
+        raise OptionError(
+            f"unknown heuristic '{request.heuristic}'",
+            None,
+            f"choose one of: {', '.join(HEURISTICS)}",
+        )
+    if request.timeout is not None and not request.timeout >= 0:
+        raise OptionError("--timeout must be a non-negative number of seconds", None, None)
     if request.k < 1:
         raise OptionError("-k must be at least 1", None, None)
     if not request.foils:
@@ -98,7 +115,7 @@ def run_explain(request: ExplainRequest, problem_hook: object = None) -> Explain
             {index[p]: c for p, c in costs.items()},
             request.timeout,
         )
-        if callable(problem_hook):
+        if problem_hook is not None:
             problem_hook(problem)
         search = METHODS[request.method](problem, request.k, request.heuristic)
         stopped = problem.should_stop()

@@ -46,6 +46,13 @@ class Locator:
                     return child
         return None
 
+    def position(self, keyword: str, name: str) -> tuple[int, str]:
+        """Where ``name`` is declared in a typed-list section: a deterministic order for names
+        the `pddl` AST keeps in sets."""
+        section = self.section(keyword)
+        token = find_token(section, name) if section else None
+        return (token.offset if token else 0, name)
+
     def token(self, scope: SList | None, text: str) -> SourceLocation:
         token = find_token(scope, text) or find_token(self.define, text)
         if token is None:
@@ -126,7 +133,12 @@ class DomainBuilder:
             str(k): (str(v) if v is not None else ROOT_TYPE) for k, v in (ast.types or {}).items()
         }
         self.predicates: dict[str, PredicateSig] = {}
-        self.constants = {str(c.name): _types_of(c)[0] for c in ast.constants}
+        self.constants = {
+            str(c.name): _types_of(c)[0]
+            for c in sorted(
+                ast.constants, key=lambda c: locator.position(":constants", str(c.name))
+            )
+        }
 
     def relocated(self, locator: Locator) -> DomainBuilder:
         """The same checks, pointing into another file (the problem's)."""
@@ -135,16 +147,17 @@ class DomainBuilder:
         return other
 
     def build(self) -> Domain:
-        order = self._predicate_order()
-        for pred in sorted(self.ast.predicates, key=lambda p: order.get(str(p.name), 0)):
+        order = self._declaration_order(":predicates")
+        for pred in sorted(self.ast.predicates, key=lambda p: order.get(str(p.name), (0, 0))):
             params = tuple(TypedName(str(t.name), _types_of(t)) for t in pred.terms)
             for param in params:
                 self._check_types(param.types, None, "(:predicates ...)")
             self.predicates[str(pred.name)] = PredicateSig(
-                str(pred.name), params, order.get(str(pred.name), 0)
+                str(pred.name), params, order.get(str(pred.name), (0, 0))[1]
             )
         functions = {str(f.name): len(f.terms) for f in (self.ast.functions or {})}
         actions = {str(a.name): self._action(a) for a in self.ast.actions}
+        action_order = self._declaration_order(":action")
         requirements = frozenset(str(r) for r in self.ast.requirements)
         return Domain(
             name=str(self.ast.name),
@@ -154,17 +167,26 @@ class DomainBuilder:
             constants=self.constants,
             predicates=self.predicates,
             functions=functions,
-            actions=dict(sorted(actions.items(), key=lambda kv: kv[1].line)),
+            actions=dict(sorted(actions.items(), key=lambda kv: action_order.get(kv[0], (0, 0)))),
             uses_action_costs="total-cost" in functions,
         )
 
-    def _predicate_order(self) -> dict[str, int]:
-        """Declaration order and line of each predicate (the AST keeps them in a set)."""
-        section = self.loc.section(":predicates")
-        order: dict[str, int] = {}
-        for node in section.lists() if section else ():
-            if node.items and isinstance(node.items[0], Token):
-                order.setdefault(node.items[0].text, node.line)
+    def _declaration_order(self, keyword: str) -> dict[str, tuple[int, int]]:
+        """(source offset, line) of each predicate or action: the AST keeps them in sets, whose
+        order changes with PYTHONHASHSEED, and everything downstream must be deterministic."""
+        order: dict[str, tuple[int, int]] = {}
+        if keyword == ":predicates":
+            section = self.loc.section(keyword)
+            nodes = [(n.items[0], n) for n in (section.lists() if section else ()) if n.items]
+        else:
+            nodes = [
+                (n.items[1], n)
+                for n in self.loc.define.lists()
+                if n.head == keyword and len(n.items) > 1
+            ]
+        for name, node in nodes:
+            if isinstance(name, Token):
+                order.setdefault(name.text, (node.offset, node.line))
         return order
 
     def _check_types(self, types: Iterable[str], scope: SList | None, where: str) -> None:
@@ -360,7 +382,7 @@ def build_problem(ast: Any, domain: Domain, locator: Locator, builder: DomainBui
         )
     objects: dict[str, str] = {}
     objects_scope = locator.section(":objects")
-    for obj in ast.objects:
+    for obj in sorted(ast.objects, key=lambda o: locator.position(":objects", str(o.name))):
         t = _types_of(obj)[0]
         builder._check_types((t,), objects_scope, "(:objects ...)")
         objects[str(obj.name)] = t

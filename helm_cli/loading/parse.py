@@ -30,6 +30,8 @@ def _parse(parser: Any, text: str, file: str) -> Any:
     try:
         return parser(text)
     except Exception as exc:  # the pddl library raises lark, pddl and plain errors alike
+        # a failed parse can leave the transformer's state half-set: never reuse that parser
+        _PARSERS.pop(type(parser), None)
         raise _translate(exc, text, file, parser) from None
     finally:
         if saved is None:
@@ -193,10 +195,20 @@ def _found_text(exc: Any, text: str) -> str:
 def parse_domain_text(text: str, file: str) -> Any:
     from pddl.parser.domain import DomainParser
 
-    return _parse(DomainParser(), text, file)
+    return _parse(_parser(DomainParser), text, file)
 
 
 def parse_problem_text(text: str, file: str) -> Any:
     from pddl.parser.problem import ProblemParser
 
-    return _parse(ProblemParser(), text, file)
+    return _parse(_parser(ProblemParser), text, file)
+
+
+_PARSERS: dict[type, Any] = {}
+
+
+def _parser(kind: type) -> Any:
+    """One parser per kind: building one compiles the lark grammar (0.1 to 0.3 s each time)."""
+    if kind not in _PARSERS:
+        _PARSERS[kind] = kind()
+    return _PARSERS[kind]

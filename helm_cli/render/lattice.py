@@ -84,7 +84,11 @@ def lattice_text(report: LatticeReport) -> RenderableType:
     lattice = report.lattice
     kind = "complete lattice" if lattice.complete else "custom lattice"
     line = Text(f"\n{kind}: {lattice.size()} nodes")
-    if not report.nodes:
+    if not report.nodes and not lattice.complete:
+        line.append(
+            " (more than 64: not listed; the table shows the robot's model and the maximal levels)"
+        )
+    elif not report.nodes:
         line.append(
             " (more than 64: not listed; the table shows the robot's model, the top,"
             " and the top minus each predicate)"
@@ -94,8 +98,11 @@ def lattice_text(report: LatticeReport) -> RenderableType:
         parts.append(Text(f"warning: {warning}", style="yellow"))
     if report.nodes:
         for node in report.nodes:
-            dropped = ", ".join(report.dropped(node)) or "nothing (the robot's model)"
-            parts.append(Text(f"  {report.node_name(node)}: does not know {dropped}"))
+            dropped = ", ".join(report.dropped(node))
+            knows = (
+                f"does not know {dropped}" if dropped else "knows everything (the robot's model)"
+            )
+            parts.append(Text(f"  {report.node_name(node)}: {knows}"))
     if report.result is not None:
         parts.append(Text("\nfoils:"))
         for f in report.result.foils:

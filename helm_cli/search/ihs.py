@@ -52,40 +52,36 @@ def search(problem: ExplanationProblem, k: int = 1, heuristic: str = "") -> Sear
         formula.append([var[b] for b in problem.candidate_bits if core >> b & 1])
     found: list[int] = []
     rounds = 0
-    lower = 0.0
+    lower = 0.0  # cost of the last optimal hitting set: a lower bound on the next explanation
     with RC2(formula) as solver:
         while len(found) < k:
-            if problem.should_stop():
-                if not found:
-                    found.append(problem.incumbent())
-                return problem.result(
-                    "ihs", found, False, lower, rounds, "stopped before optimality was proven"
-                )
+            if problem.should_stop() or problem.undecided:
+                return _unfinished(problem, found, lower, rounds)
             model = solver.compute()
-            if model is None:
+            if model is None:  # fewer than k minimal explanations exist, and all were found
                 return problem.result(
                     "ihs", found, True, lower, rounds, "every minimal explanation was found"
                 )
             rounds += 1
-            hitting = 0
-            for lit in model:
-                if lit > 0 and lit in bit_of:
-                    hitting |= 1 << bit_of[lit]
+            hitting = sum(1 << bit_of[lit] for lit in model if lit > 0 and lit in bit_of)
             lower = max(lower, problem.cost(hitting))
             survivor = problem.first_unrefuted(hitting)
             if survivor is None:
                 found.append(hitting)
                 solver.add_clause([-var[b] for b in problem.candidate_bits if hitting >> b & 1])
                 continue
-            if problem.undecided:
-                break
             core = _grow(problem, survivor, hitting)
-            if not core:  # only when a stop interrupted the growth or a check was undecided
-                break
-            solver.add_clause([var[b] for b in problem.candidate_bits if core >> b & 1])
-    if len(found) < k and not found:
-        found.append(problem.incumbent())
-        return problem.result(
-            "ihs", found, False, lower, rounds, "stopped before optimality was proven"
-        )
-    return problem.result("ihs", found, len(found) >= k or not problem.should_stop(), lower, rounds)
+            if core:
+                solver.add_clause([var[b] for b in problem.candidate_bits if core >> b & 1])
+            # an empty core only happens when a stop or an undecided check cut the growth short
+    return problem.result("ihs", found, True, problem.cost(found[0]), rounds)
+
+
+def _unfinished(
+    problem: ExplanationProblem, found: list[int], lower: float, rounds: int
+) -> SearchResult:
+    if not found:
+        found = [problem.incumbent()]
+    return problem.result(
+        "ihs", found, False, lower, rounds, "stopped before optimality was proven"
+    )

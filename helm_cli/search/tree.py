@@ -5,6 +5,10 @@ with a higher index than its parent's last), so the search is a tree and needs n
 With an admissible heuristic, tree A* pops explanations in cost order, which is what ``-k``
 needs; explanations are not expanded (their supersets are not minimal), and ties pop smaller
 sets first so that a subset is always found before its supersets.
+
+A node keeps its unrefuted pairs as a bitmask over ``problem.pairs`` (a list per node took GBs on
+rovers with ``-k 2``), and the frontier is capped: these are exponential baselines, and a search
+that would exhaust the machine's memory stops instead, unproven, like a timeout.
 """
 
 from __future__ import annotations
@@ -17,42 +21,61 @@ from helm_cli.search.problem import ExplanationProblem, Pair, SearchResult, is_s
 # (problem, revealed mask, index of the last predicate added, pairs unrefuted at the node) → h
 Heuristic = Callable[[ExplanationProblem, int, int, Sequence[Pair]], float]
 INFINITE = float("inf")
+MAX_FRONTIER = 2_000_000
+
+
+def _pairs(problem: ExplanationProblem, mask: int) -> list[Pair]:
+    out = []
+    while mask:
+        low = mask & -mask
+        out.append(problem.pairs[low.bit_length() - 1])
+        mask ^= low
+    return out
 
 
 def best_first(
-    problem: ExplanationProblem, k: int, heuristic: Heuristic, method: str
+    problem: ExplanationProblem,
+    k: int,
+    heuristic: Heuristic,
+    method: str,
+    max_frontier: int = MAX_FRONTIER,
 ) -> SearchResult:
     bits = problem.candidate_bits
+    index = {pair: i for i, pair in enumerate(problem.pairs)}
     found: list[int] = []
     counter = 0
-    root_pairs = problem.unrefuted(0)
-    h0 = heuristic(problem, 0, -1, root_pairs)
-    # entries: (f, g, size, tiebreak, mask, position of last bit in `bits`, unrefuted pairs)
-    frontier: list[tuple[float, float, int, int, int, int, list[Pair]]] = [
-        (h0, 0.0, 0, 0, 0, -1, root_pairs)
+    root = problem.unrefuted(0)
+    root_mask = sum(1 << index[p] for p in root)
+    h0 = heuristic(problem, 0, -1, root)
+    # entries: (f, g, size, tiebreak, revealed mask, position of last bit added, unrefuted mask)
+    frontier: list[tuple[float, float, int, int, int, int, int]] = [
+        (h0, 0.0, 0, 0, 0, -1, root_mask)
     ]
     expanded = 0
-    lower = h0
+    lower = h0  # with an admissible heuristic: a lower bound on the optimum
     while frontier:
-        if problem.should_stop():
+        if problem.should_stop() or len(frontier) > max_frontier:
             message = "stopped before the search finished"
+            if len(frontier) > max_frontier:
+                message = f"frontier exceeded {max_frontier:,} nodes; stopped unproven"
             if not found:
                 found.append(problem.incumbent())
                 message += "; returning the set of every relevant predicate"
             return problem.result(method, found, False, lower, expanded, message)
-        f, g, size, _, mask, last, pairs = heapq.heappop(frontier)
-        lower = max(lower, f) if not found else lower
-        if not pairs:
+        f, g, size, _, mask, last, unrefuted = heapq.heappop(frontier)
+        if not unrefuted:
             if not is_superset_of_any(mask, found):
                 found.append(mask)
+                lower = problem.cost(found[0])
                 if len(found) >= k:
-                    return problem.result(
-                        method, found, True, (found[0] and problem.cost(found[0])) or 0.0, expanded
-                    )
+                    return problem.result(method, found, True, lower, expanded)
             continue
+        if not found:
+            lower = max(lower, f)
         if is_superset_of_any(mask, found):
             continue
         expanded += 1
+        pairs = _pairs(problem, unrefuted)
         for position in range(last + 1, len(bits)):
             bit = bits[position]
             child = mask | (1 << bit)
@@ -64,15 +87,10 @@ def best_first(
                 continue
             cost = g + problem.costs[bit]
             counter += 1
+            child_mask = sum(1 << index[p] for p in child_pairs)
             heapq.heappush(
-                frontier, (cost + h, cost, size + 1, counter, child, position, child_pairs)
+                frontier, (cost + h, cost, size + 1, counter, child, position, child_mask)
             )
-    exhausted = "every minimal explanation was found" if found else "no explanation exists"
-    return problem.result(
-        method,
-        found,
-        True,
-        problem.cost(found[0]) if found else INFINITE,
-        expanded,
-        exhausted if len(found) < k else "",
-    )
+    # the frontier ran dry: fewer than k minimal explanations exist, and all were found
+    message = "every minimal explanation was found" if found else "no explanation exists"
+    return problem.result(method, found, True, lower, expanded, message)

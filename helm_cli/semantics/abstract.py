@@ -21,6 +21,7 @@ Under ``strict`` the projection is deterministic and a plain progression is exac
 
 from __future__ import annotations
 
+from collections import OrderedDict
 from collections.abc import Sequence
 from dataclasses import dataclass
 from enum import Enum
@@ -72,6 +73,7 @@ class ForcedNoop:
 
 
 DEFAULT_CONFLICT_BUDGET = 100_000
+HIDDEN_CACHE = 4096
 
 
 class AbstractChecker:
@@ -86,8 +88,8 @@ class AbstractChecker:
         self.compiled = compiled
         self.semantics = semantics
         self.conflict_budget = conflict_budget
-        self._hidden: dict[int, tuple[int, int]] = {}
-        self._steps: dict[tuple[int, int], ProjectedStep] = {}
+        # bounded: searches visit millions of models; a projection is a few ANDs to redo
+        self._hidden: OrderedDict[int, tuple[int, int]] = OrderedDict()
         self.checks = 0  # number of (plan, model) decisions made: reported by the searches
         self.sat_calls = 0
 
@@ -97,27 +99,30 @@ class AbstractChecker:
         if cached is None or cached[0] != version:
             cached = (version, self.compiled.atoms_of(lam))
             self._hidden[lam] = cached
+            if len(self._hidden) > HIDDEN_CACHE:
+                self._hidden.popitem(last=False)
+        else:
+            self._hidden.move_to_end(lam)
         return cached[1]
 
-    def project(self, action: GroundAction, lam: int) -> ProjectedStep:
-        key = (id(action), lam)
-        step = self._steps.get(key)
-        if step is None:
-            visible = ~self.hidden_atoms(lam)
-            step = ProjectedStep(
-                action,
-                action.pre_pos & visible,
-                action.pre_neg & visible,
-                action.add & visible,
-                action.delete & visible,
-                bool(action.pre_predicates & lam) or action.schema.nondeterministic,
+    def projected(self, actions: Sequence[GroundAction], lam: int) -> list[ProjectedStep]:
+        """The plan's actions as the user in ``M_Λ`` sees them."""
+        visible = ~self.hidden_atoms(lam)
+        return [
+            ProjectedStep(
+                a,
+                a.pre_pos & visible,
+                a.pre_neg & visible,
+                a.add & visible,
+                a.delete & visible,
+                bool(a.pre_predicates & lam) or a.schema.nondeterministic,
             )
-            self._steps[key] = step
-        return step
+            for a in actions
+        ]
 
     def check(self, actions: Sequence[GroundAction], lam: int) -> ModelCheck:
         self.checks += 1
-        steps = [self.project(a, lam) for a in actions]
+        steps = self.projected(actions, lam)
         visible = ~self.hidden_atoms(lam)
         c = self.compiled
         init, goal_pos, goal_neg = c.init & visible, c.goal_pos & visible, c.goal_neg & visible
@@ -188,7 +193,7 @@ class AbstractChecker:
         Steps are listed when they certainly cannot apply because of a literal over a predicate
         in ``revealed``: the "why it now fails" of an explanation.
         """
-        steps = [self.project(a, lam) for a in actions]
+        steps = self.projected(actions, lam)
         visible = ~self.hidden_atoms(lam)
         c = self.compiled
         init, gp, gn = c.init & visible, c.goal_pos & visible, c.goal_neg & visible

@@ -22,8 +22,8 @@ def belief_check(
     belief = {c.init & visible}
     goal_pos, goal_neg = c.goal_pos & visible, c.goal_neg & visible
     strict = checker.semantics is Semantics.STRICT
-    for index, action in enumerate(actions, start=1):
-        s = checker.project(action, lam)
+    for index, s in enumerate(checker.projected(actions, lam), start=1):
+        action = s.action
         successors: set[int] = set()
         for state in belief:
             holds = (

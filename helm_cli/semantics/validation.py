@@ -96,9 +96,8 @@ def validate(
 ) -> ValidationResult:
     state = compiled.init
     noops: list[StepFailure] = []
-    cost = 0.0
+    cost = sum(a.cost for a in actions)  # the plan as written, even where it fails
     for index, action in enumerate(actions, start=1):
-        cost += action.cost
         if action.applicable(state):
             state = (state & action.keep) | action.add
             continue
