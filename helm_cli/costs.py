@@ -16,7 +16,7 @@ from dataclasses import dataclass
 from enum import Enum
 from pathlib import Path
 
-from helm_cli.errors import OptionError, SourceLocation
+from helm_cli.errors import OptionError, SourceLocation, locate
 from helm_cli.loading.load import read_text
 from helm_cli.loading.task import Task, literal_text
 
@@ -140,7 +140,7 @@ def read_cost_file(path: str | Path, task: Task, predicates: Sequence[str]) -> d
     costs = updates_costs(task, predicates)
     for key, value in data.items():
         name = str(key).lower()
-        where = _line_of(text, file, str(key))
+        where = locate(text, file, str(key))
         if name not in task.domain.predicates:
             raise OptionError(
                 f"unknown predicate '{key}' in cost file",
@@ -161,11 +161,3 @@ def read_cost_file(path: str | Path, task: Task, predicates: Sequence[str]) -> d
         if name in costs:
             costs[name] = float(value)
     return costs
-
-
-def _line_of(text: str, file: str, needle: str) -> SourceLocation:
-    for number, line in enumerate(text.splitlines(), start=1):
-        column = line.find(needle)
-        if column >= 0:
-            return SourceLocation(file, number, column + 1)
-    return SourceLocation(file)

@@ -72,3 +72,12 @@ class OptionError(HelmError):
     """A command-line value (predicates, lattice, cost file, ...) that does not fit the task."""
 
     kind = "option"
+
+
+def locate(text: str, file: str, needle: str) -> SourceLocation:
+    """The first place ``needle`` occurs in ``text`` (TOML and YAML parsers give no positions)."""
+    for number, line in enumerate(text.splitlines(), start=1):
+        column = line.find(needle)
+        if column >= 0:
+            return SourceLocation(file, number, column + 1)
+    return SourceLocation(file)

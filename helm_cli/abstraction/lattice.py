@@ -15,8 +15,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from helm_cli.abstraction.predicates import check_names
-from helm_cli.compiling.compiled import CompiledTask
-from helm_cli.errors import OptionError, SourceLocation
+from helm_cli.compiling.compiled import CompiledTask, bits
+from helm_cli.errors import OptionError, SourceLocation, locate
 from helm_cli.loading.load import read_text
 from helm_cli.loading.task import Domain
 
@@ -55,9 +55,9 @@ class Lattice:
         if self.levels is not None:
             yield from (level.unknown for level in self.levels)
             return
-        bits = [1 << i for i in range(self.predicates.bit_length()) if self.predicates >> i & 1]
-        for size in range(len(bits) + 1):
-            yield from _subsets_of_size(bits, size)
+        singles = [1 << i for i in bits(self.predicates)]
+        for size in range(len(singles) + 1):
+            yield from _subsets_of_size(singles, size)
 
     def name_of(self, node: int, compiled: CompiledTask) -> str:
         if self.levels is not None:
@@ -87,12 +87,12 @@ class Lattice:
         return edges
 
 
-def _subsets_of_size(bits: list[int], size: int, start: int = 0, acc: int = 0) -> Iterator[int]:
+def _subsets_of_size(singles: list[int], size: int, start: int = 0, acc: int = 0) -> Iterator[int]:
     if size == 0:
         yield acc
         return
-    for i in range(start, len(bits) - size + 1):
-        yield from _subsets_of_size(bits, size - 1, i + 1, acc | bits[i])
+    for i in range(start, len(singles) - size + 1):
+        yield from _subsets_of_size(singles, size - 1, i + 1, acc | singles[i])
 
 
 def complete_lattice(compiled: CompiledTask, names: tuple[str, ...]) -> Lattice:
@@ -128,7 +128,7 @@ def read_lattice(path: str | Path, domain: Domain, compiled: CompiledTask) -> La
     seen: dict[int, str] = {}
     warnings: list[str] = []
     for name, body in levels_table.items():
-        location = _line_of(text, file, f"[levels.{name}]")
+        location = locate(text, file, f"[levels.{name}]")
         if not isinstance(body, dict) or not isinstance(body.get("unknown"), list):
             raise OptionError(
                 f"level '{name}' needs a list 'unknown = [...]'",
@@ -137,8 +137,8 @@ def read_lattice(path: str | Path, domain: Domain, compiled: CompiledTask) -> La
             )
         for raw in body["unknown"]:
             if not isinstance(raw, str) or raw.lower() not in domain.predicates:
-                quoted = _line_of(text, file, f'"{raw}"')
-                where = quoted if quoted.line else _line_of(text, file, f"'{raw}'")
+                quoted = locate(text, file, f'"{raw}"')
+                where = quoted if quoted.line else locate(text, file, f"'{raw}'")
                 check_names(domain, [str(raw)], where)
         mask = compiled.predicate_mask(check_names(domain, body["unknown"]))
         if name == CONCRETE and mask:
@@ -171,11 +171,3 @@ def read_lattice(path: str | Path, domain: Domain, compiled: CompiledTask) -> La
     for level in levels:
         union |= level.unknown
     return Lattice(union, tuple(levels), tuple(warnings))
-
-
-def _line_of(text: str, file: str, needle: str) -> SourceLocation:
-    for number, line in enumerate(text.splitlines(), start=1):
-        column = line.find(needle)
-        if column >= 0:
-            return SourceLocation(file, number, column + 1)
-    return SourceLocation(file)

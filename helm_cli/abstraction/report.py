@@ -14,7 +14,7 @@ from helm_cli.abstraction.consistency import (
 )
 from helm_cli.abstraction.lattice import Lattice
 from helm_cli.abstraction.predicates import PredicateRole, predicate_roles
-from helm_cli.compiling.compiled import CompiledTask
+from helm_cli.compiling.compiled import CompiledTask, bits
 from helm_cli.semantics.abstract import AbstractChecker, ModelCheck
 
 LIST_LIMIT = 64
@@ -47,7 +47,7 @@ def summary_nodes(lattice: Lattice) -> tuple[int, ...]:
         maximal = [n for n in levels if not any(m != n and n & m == n for m in levels)]
         return tuple(dict.fromkeys((0, *maximal)))
     top = lattice.top
-    singles = [top & ~(1 << i) for i in range(top.bit_length()) if top >> i & 1]
+    singles = [top & ~(1 << i) for i in bits(top)]
     return (0, top, *singles)
 
 

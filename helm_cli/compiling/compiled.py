@@ -9,12 +9,20 @@ the complement of :meth:`CompiledTask.atoms_of`.
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Iterator, Sequence
 from dataclasses import dataclass
 
 from helm_cli.errors import PDDLSemanticError, SourceLocation
 from helm_cli.loading.plans import Plan, check_plan
 from helm_cli.loading.task import ActionSchema, GroundAtom, Task, atom_text
+
+
+def bits(mask: int) -> Iterator[int]:
+    """The positions of the set bits of ``mask``, lowest first."""
+    while mask:
+        low = mask & -mask
+        yield low.bit_length() - 1
+        mask ^= low
 
 
 @dataclass(frozen=True, slots=True)
@@ -85,12 +93,7 @@ class CompiledTask:
         return result
 
     def atoms_in(self, mask: int) -> list[GroundAtom]:
-        out = []
-        while mask:
-            low = mask & -mask
-            out.append(self.atoms[low.bit_length() - 1])
-            mask ^= low
-        return out
+        return [self.atoms[i] for i in bits(mask)]
 
     def texts(self, mask: int) -> list[str]:
         return [atom_text(a) for a in self.atoms_in(mask)]

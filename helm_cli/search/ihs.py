@@ -7,20 +7,25 @@ maximal set that leaves the foil possible; by monotonicity every explanation con
 of ``rel \\ S``, the new core, disjoint from ``H``, so the loop progresses. Blocking each found
 explanation's supersets and continuing enumerates minimal explanations in cost order (``-k``).
 
-Weights are ``C_p`` scaled to integers, times ``n + 1``, plus 1: the optimum is the cheapest set,
-and among equally cheap ones the smallest, so zero-cost predicates never pad an explanation.
+Weights are ``C_p`` as exact integers (decimal fractions over a common denominator), times
+``n + 1``, plus 1: the optimum is the cheapest set, and among equally cheap ones the smallest, so
+zero-cost predicates never pad an explanation.
 """
 
 from __future__ import annotations
 
-from helm_cli.search.problem import ExplanationProblem, Pair, SearchResult
+import math
+from fractions import Fraction
 
-SCALE = 1_000_000  # costs are exact to 6 decimals
+from helm_cli.search.problem import ExplanationProblem, Pair, SearchResult
 
 
 def _weights(problem: ExplanationProblem) -> dict[int, int]:
+    """Exact integer weights: costs as decimal fractions over a common denominator."""
+    exact = {b: Fraction(repr(problem.costs[b])) for b in problem.candidate_bits}
+    denominator = math.lcm(*(f.denominator for f in exact.values())) if exact else 1
     n = len(problem.candidate_bits)
-    return {b: round(problem.costs[b] * SCALE) * (n + 1) + 1 for b in problem.candidate_bits}
+    return {b: int(f * denominator) * (n + 1) + 1 for b, f in exact.items()}
 
 
 def _grow(problem: ExplanationProblem, pair: Pair, hitting: int) -> int:

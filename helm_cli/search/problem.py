@@ -18,6 +18,7 @@ from dataclasses import dataclass, field
 from enum import Enum
 
 from helm_cli.abstraction.consistency import Foil
+from helm_cli.compiling.compiled import bits
 from helm_cli.semantics.abstract import AbstractChecker, Verdict
 
 
@@ -85,9 +86,7 @@ class ExplanationProblem:
             for i in range(len(self.foils))
         )
         self.candidates = _or(p.relevant for p in self.pairs)  # predicates worth revealing
-        self.candidate_bits = tuple(
-            i for i in range(self.candidates.bit_length()) if self.candidates >> i & 1
-        )
+        self.candidate_bits = tuple(i for i in bits(self.candidates))
 
     # control ---------------------------------------------------------------------
     def should_stop(self) -> bool:
@@ -132,7 +131,7 @@ class ExplanationProblem:
 
     # costs and results ----------------------------------------------------------
     def cost(self, mask: int) -> float:
-        return sum(self.costs[i] for i in range(mask.bit_length()) if mask >> i & 1)
+        return sum(self.costs[i] for i in bits(mask))
 
     def explanation(self, mask: int) -> Explanation:
         names = self.checker.compiled.predicate_names(mask)

@@ -16,6 +16,7 @@ from __future__ import annotations
 import heapq
 from collections.abc import Callable, Sequence
 
+from helm_cli.compiling.compiled import bits
 from helm_cli.search.problem import ExplanationProblem, Pair, SearchResult, is_superset_of_any
 
 # (problem, revealed mask, index of the last predicate added, pairs unrefuted at the node) → h
@@ -25,12 +26,7 @@ MAX_FRONTIER = 2_000_000
 
 
 def _pairs(problem: ExplanationProblem, mask: int) -> list[Pair]:
-    out = []
-    while mask:
-        low = mask & -mask
-        out.append(problem.pairs[low.bit_length() - 1])
-        mask ^= low
-    return out
+    return [problem.pairs[i] for i in bits(mask)]
 
 
 def best_first(
@@ -56,8 +52,9 @@ def best_first(
     while frontier:
         if problem.should_stop() or len(frontier) > max_frontier:
             message = "stopped before the search finished"
-            if len(frontier) > max_frontier:
+            if len(frontier) > max_frontier:  # a resource limit, reported like a timeout
                 message = f"frontier exceeded {max_frontier:,} nodes; stopped unproven"
+                problem.request_stop()
             if not found:
                 found.append(problem.incumbent())
                 message += "; returning the set of every relevant predicate"

@@ -131,7 +131,9 @@ class AbstractChecker:
         return self._noop(steps, init, goal_pos, goal_neg)
 
     # strict: deterministic -------------------------------------------------------
-    def _strict(self, steps: list[ProjectedStep], init: int, gp: int, gn: int) -> ModelCheck:
+    def _progress_strict(self, steps: Sequence[ProjectedStep], init: int) -> tuple[int, str]:
+        """The state reached, and why the first failing step fails ("" when none does)."""
+        c = self.compiled
         state = init
         for index, s in enumerate(steps, start=1):
             if not (
@@ -140,17 +142,20 @@ class AbstractChecker:
                 and not state & s.pre_neg
             ):
                 unmet = (
-                    self.compiled.texts(s.pre_pos & ~state)
-                    + [f"(not {t})" for t in self.compiled.texts(s.pre_neg & state)]
-                    + self.compiled.unmet_equalities(s.action)
+                    c.texts(s.pre_pos & ~state)
+                    + [f"(not {t})" for t in c.texts(s.pre_neg & state)]
+                    + c.unmet_equalities(s.action)
                 )
-                return ModelCheck(
-                    Verdict.INVALID,
-                    "progression",
+                return (
+                    state,
                     f"step {index} {s.action.text()} fails: {' '.join(unmet)} does not hold",
                 )
             state = (state & ~s.delete) | s.add
-        failure = self._goal_failure(state, ~state, gp, gn)
+        return state, ""
+
+    def _strict(self, steps: list[ProjectedStep], init: int, gp: int, gn: int) -> ModelCheck:
+        state, failure = self._progress_strict(steps, init)
+        failure = failure or self._goal_failure(state, ~state, gp, gn)
         if failure:
             return ModelCheck(Verdict.INVALID, "progression", failure)
         return ModelCheck(Verdict.VALID, "progression")
@@ -199,20 +204,9 @@ class AbstractChecker:
         init, gp, gn = c.init & visible, c.goal_pos & visible, c.goal_neg & visible
         revealed_atoms = c.atoms_of(revealed)
         if self.semantics is Semantics.STRICT:
-            state = init
-            for index, s in enumerate(steps, start=1):
-                if not (
-                    s.action.equalities_hold
-                    and state & s.pre_pos == s.pre_pos
-                    and not state & s.pre_neg
-                ):
-                    unmet = c.texts(s.pre_pos & ~state) + [
-                        f"(not {t})" for t in c.texts(s.pre_neg & state)
-                    ]
-                    return [
-                        f"step {index} {s.action.text()} fails: {' '.join(unmet)} does not hold"
-                    ], []
-                state = (state & ~s.delete) | s.add
+            state, failure = self._progress_strict(steps, init)
+            if failure:
+                return [failure], []
             return [], c.texts(gp & ~state) + [f"(not {t})" for t in c.texts(gn & state)]
         true, false, forced = self.three_valued(steps, init)
         blocked = [

@@ -8,19 +8,14 @@ stand for constants.
 
 from __future__ import annotations
 
-from collections.abc import Iterator, Sequence
+from collections.abc import Sequence
+
+from helm_cli.compiling.compiled import bits
 
 TRUE, FALSE = 1, -1
 
 # (equalities hold, visible pre+, visible pre-, visible add, visible delete, uncertain)
 EncodedStep = tuple[bool, int, int, int, int, bool]
-
-
-def bits(mask: int) -> Iterator[int]:
-    while mask:
-        low = mask & -mask
-        yield low.bit_length() - 1
-        mask ^= low
 
 
 class _Encoder:

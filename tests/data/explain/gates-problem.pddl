@@ -1,0 +1,4 @@
+(define (problem gates-1)
+  (:domain gates)
+  (:init (ready))
+  (:goal (g)))

@@ -1,0 +1,4 @@
+(define (problem oneline-1)
+  (:domain oneline)
+  (:init)
+  (:goal (q9)))
