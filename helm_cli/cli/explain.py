@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import signal
+import threading
 from types import FrameType
 
 import click
@@ -131,13 +132,19 @@ def explain_command(
 
     previous = signal.signal(signal.SIGINT, on_interrupt)
     console = stderr()
+    status = console.status(
+        f"searching for explanations ({method}); Ctrl-C returns the best so far"
+    )
+    # the spinner appears only on a terminal, and only once the work has taken a second
+    timer = threading.Timer(1.0, status.start)
+    timer.daemon = True
+    if console.is_terminal and not as_json:
+        timer.start()
     try:
-        if console.is_terminal and not as_json:
-            with console.status(f"searching for explanations ({method})…"):
-                report = run_explain(request, holder.append)
-        else:
-            report = run_explain(request, holder.append)
+        report = run_explain(request, holder.append)
     finally:
+        timer.cancel()
+        status.stop()
         signal.signal(signal.SIGINT, previous)
     if as_json:
         emit_json(explain_json(report))
