@@ -64,26 +64,14 @@ def model_updates(task: Task, predicate: str) -> tuple[ModelUpdate, ...]:
             if lit.atom.predicate == predicate:
                 kind = UpdateKind.PRECONDITION if lit.positive else UpdateKind.NEGATIVE_PRECONDITION
                 updates.append(ModelUpdate(predicate, kind, schema.name, lit.text()))
-        for atom in schema.add:
-            if atom.predicate == predicate:
-                updates.append(
-                    ModelUpdate(
-                        predicate,
-                        UpdateKind.ADD_EFFECT,
-                        schema.name,
-                        literal_text(atom.as_tuple(), True),
-                    )
-                )
-        for atom in schema.delete:
-            if atom.predicate == predicate:
-                updates.append(
-                    ModelUpdate(
-                        predicate,
-                        UpdateKind.DELETE_EFFECT,
-                        schema.name,
-                        literal_text(atom.as_tuple(), True),
-                    )
-                )
+        for kind, atoms in (
+            (UpdateKind.ADD_EFFECT, schema.add),
+            (UpdateKind.DELETE_EFFECT, schema.delete),
+        ):
+            for atom in atoms:
+                if atom.predicate == predicate:
+                    text = literal_text(atom.as_tuple(), True)
+                    updates.append(ModelUpdate(predicate, kind, schema.name, text))
     for goal_atom, positive in task.problem.goal:
         if goal_atom[0] == predicate:
             goal_literal = literal_text(goal_atom, positive)
