@@ -168,10 +168,18 @@ def explain_markdown(report: ExplainReport) -> str:
             + [f"- `{f.foil}`: {f.status.value}: {f.reason}" for f in excluded_foils]
             + [""]
         )
+    models = "; ".join(
+        f"{name} (unknown: {', '.join(f'`{p}`' for p in unknown) or 'nothing'})"
+        for name, unknown in report.models
+    )
+    lines += [f"Minimal abstraction set: {models or 'empty'}.", ""]
     if report.search:
         lines.append(
             f"Method `{report.search.method}`, "
             f"{'optimal' if report.search.optimal else 'not proven optimal'}, "
-            f"{report.seconds:.2f} s."
+            f"{report.search.checks} foil checks, {report.seconds:.2f} s."
+            + (f" {report.search.message.capitalize()}." if report.search.message else "")
         )
+    elif report.abstraction.note:
+        lines.append(f"Nothing to explain: {report.abstraction.note}.")
     return "\n".join(lines) + "\n"
