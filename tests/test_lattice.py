@@ -813,3 +813,14 @@ def test_predicates_keep_declaration_order_whatever_the_hash_seed() -> None:
         )
         orders.add(tuple(p["name"] for p in doc["predicates"]))
     assert orders == {("p1", "p2", "g")}  # (:predicates (p1) (p2) (g)), all on one line
+
+
+@pytest.mark.parametrize("other", [(), ("--abstract", "calibrated")])
+def test_seed_without_abstract_random_is_an_error(
+    rovers: tuple[Path, Path], other: tuple[str, ...]
+) -> None:
+    # a seed that silently does nothing would make a user believe their run is the seeded one
+    result = run(*rovers, *other, "--seed", "3")
+    assert result.exit_code == 2
+    assert "--seed only applies to --abstract-random" in result.stderr
+    assert "Traceback" not in result.output

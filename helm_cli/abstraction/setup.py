@@ -20,7 +20,7 @@ class LatticeChoice:
     abstract: str | None = None
     abstract_file: str | None = None
     abstract_random: float | None = None
-    seed: int = 0
+    seed: int | None = None  # only with abstract_random; 0 when not given
     lattice_file: str | None = None
 
 
@@ -36,8 +36,12 @@ def build_lattice(compiled: CompiledTask, choice: LatticeChoice) -> Lattice:
                 "drop one of them",
             )
         return read_lattice(choice.lattice_file, domain, compiled)
+    if choice.seed is not None and choice.abstract_random is None:
+        raise OptionError(
+            "--seed only applies to --abstract-random", None, "add --abstract-random FRACTION"
+        )
     names = choose_abstractable(
-        domain, choice.abstract, choice.abstract_file, choice.abstract_random, choice.seed
+        domain, choice.abstract, choice.abstract_file, choice.abstract_random, choice.seed or 0
     )
     return complete_lattice(compiled, names)
 

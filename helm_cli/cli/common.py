@@ -107,9 +107,7 @@ def lattice_options(command: Callable[P, R]) -> Callable[P, R]:
             metavar="FRACTION",
             help="ℙ: this fraction of the domain's predicates, picked with --seed.",
         ),
-        click.option(
-            "--seed", type=int, default=0, show_default=True, help="Seed for --abstract-random."
-        ),
+        click.option("--seed", type=int, help="Seed for --abstract-random (default 0)."),
         click.option(
             "--lattice",
             "lattice_file",

@@ -88,7 +88,7 @@ def explain_command(
     abstract: str | None,
     abstract_file: str | None,
     abstract_random: float | None,
-    seed: int,
+    seed: int | None,
     lattice_file: str | None,
     user: str | None,
     method: str,

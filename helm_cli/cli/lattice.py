@@ -46,7 +46,7 @@ def lattice_command(
     abstract: str | None,
     abstract_file: str | None,
     abstract_random: float | None,
-    seed: int,
+    seed: int | None,
     lattice_file: str | None,
     semantics: str,
     conflict_budget: int,
