@@ -9,8 +9,6 @@ from dataclasses import dataclass, field
 from helm_cli.abstraction.consistency import (
     AbstractionResult,
     Foil,
-    FoilReport,
-    FoilStatus,
     minimal_abstraction_set,
 )
 from helm_cli.abstraction.lattice import Lattice
@@ -24,7 +22,7 @@ from helm_cli.loading.plans import read_plan
 from helm_cli.search.astar import HEURISTICS
 from helm_cli.search.problem import ExplanationProblem, SearchResult
 from helm_cli.search.registry import METHODS
-from helm_cli.semantics.abstract import AbstractChecker, Verdict
+from helm_cli.semantics.abstract import AbstractChecker
 from helm_cli.semantics.validation import Semantics, ValidationResult, validate
 
 
@@ -98,10 +96,10 @@ def run_explain(
     foils = load_foils(compiled, request.foils)
     checker = AbstractChecker(compiled, semantics, request.conflict_budget)
     if request.user is not None:
-        abstraction, models = _for_user(lattice, checker, foils, request.user, compiled)
+        abstraction = _for_user(lattice, checker, foils, request.user)
     else:
         abstraction = minimal_abstraction_set(lattice, checker, foils)
-        models = abstraction.minimal
+    models = abstraction.minimal
     considered = tuple(f for f in foils if f.name in abstraction.considered)
     search = None
     explained: tuple[ExplainedSet, ...] = ()
@@ -170,45 +168,11 @@ def _costs(
 
 
 def _for_user(
-    lattice: Lattice,
-    checker: AbstractChecker,
-    foils: tuple[Foil, ...],
-    user: str,
-    compiled: CompiledTask,
-) -> tuple[AbstractionResult, tuple[int, ...]]:
+    lattice: Lattice, checker: AbstractChecker, foils: tuple[Foil, ...], user: str
+) -> AbstractionResult:
+    """𝕄_min for a user known to be at one level: the same exclusions, on a one-node lattice."""
     level = next((lv for lv in lattice.levels or () if lv.name == user), None)
     if level is None:
         known = ", ".join(lv.name for lv in lattice.levels or ()) or "none (use --lattice FILE)"
         raise OptionError(f"no expertise level '{user}'", None, f"levels: {known}")
-    reports = []
-    for foil in foils:
-        concrete = checker.check(foil.actions, 0)
-        at_level = checker.check(foil.actions, level.unknown)
-        if concrete.verdict is Verdict.VALID:
-            reports.append(
-                FoilReport(
-                    foil.name,
-                    FoilStatus.VALID_IN_CONCRETE,
-                    "valid in the robot's own model: no explanation can refute it",
-                )
-            )
-        elif at_level.verdict is Verdict.INVALID:
-            reports.append(
-                FoilReport(
-                    foil.name,
-                    FoilStatus.VALID_IN_NO_NODE,
-                    f"already invalid for level '{user}': {at_level.reason}",
-                )
-            )
-        elif Verdict.UNDECIDED in (concrete.verdict, at_level.verdict):
-            reports.append(
-                FoilReport(foil.name, FoilStatus.UNDECIDED, concrete.reason or at_level.reason)
-            )
-        else:
-            reports.append(FoilReport(foil.name, FoilStatus.CONSIDERED, concrete.reason))
-    considered = any(r.status is FoilStatus.CONSIDERED for r in reports)
-    return AbstractionResult(
-        tuple(reports),
-        (level.unknown,) if considered else (),
-        "" if considered else "no foil is left to explain",
-    ), (level.unknown,)
+    return minimal_abstraction_set(Lattice(level.unknown, (level,)), checker, foils)
