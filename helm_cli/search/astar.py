@@ -11,8 +11,9 @@ table; with it the first explanation is not guaranteed optimal.
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
+from dataclasses import replace
 
-from helm_cli.search.problem import ExplanationProblem, Pair, SearchResult
+from helm_cli.search.problem import ExplanationProblem, Pair, SearchResult, SearchStatus
 from helm_cli.search.tree import INFINITE, best_first
 
 
@@ -76,10 +77,6 @@ HEURISTICS: Mapping[str, Callable[[ExplanationProblem, int, int, Sequence[Pair]]
 def search(problem: ExplanationProblem, k: int = 1, heuristic: str = "hitting-set") -> SearchResult:
     result = best_first(problem, k, HEURISTICS[heuristic or "hitting-set"], "astar")
     if heuristic == "paper" and result.optimal:
-        from dataclasses import replace
-
-        from helm_cli.search.problem import SearchStatus
-
         return replace(
             result,
             status=SearchStatus.FEASIBLE,

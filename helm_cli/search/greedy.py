@@ -14,8 +14,7 @@ from __future__ import annotations
 from itertools import combinations
 
 from helm_cli.search.problem import ExplanationProblem, Pair, SearchResult
-
-INFINITE = float("inf")
+from helm_cli.search.tree import INFINITE
 
 
 def _gain(problem: ExplanationProblem, revealed: int, pairs: list[Pair]) -> int:
@@ -58,19 +57,10 @@ def search(problem: ExplanationProblem, k: int = 1, heuristic: str = "") -> Sear
     rounds = 0
     while pairs:
         if problem.should_stop():
-            return problem.result(
-                "greedy",
-                [problem.incumbent()],
-                False,
-                0.0,
-                rounds,
-                "stopped; returning every relevant predicate",
-            )
+            return problem.unfinished("greedy", [], 0.0, rounds, "stopped before greedy finished")
         rounds += 1
         step = _best_single(problem, chosen, pairs) or _best_pair(problem, chosen, pairs)
-        if (
-            step is None
-        ):  # no single or pair refutes anything: reveal the first pair's relevance set
+        if step is None:  # no single or pair refutes anything: the first pair's relevance set
             step = pairs[0].relevant & ~chosen
         chosen |= step
         pairs = problem.unrefuted(chosen, pairs)

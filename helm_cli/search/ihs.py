@@ -61,7 +61,9 @@ def search(problem: ExplanationProblem, k: int = 1, heuristic: str = "") -> Sear
     with RC2(formula) as solver:
         while len(found) < k:
             if problem.should_stop() or problem.undecided:
-                return _unfinished(problem, found, lower, rounds)
+                return problem.unfinished(
+                    "ihs", found, lower, rounds, "stopped before optimality was proven"
+                )
             model = solver.compute()
             if model is None:  # fewer than k minimal explanations exist, and all were found
                 return problem.result(
@@ -80,13 +82,3 @@ def search(problem: ExplanationProblem, k: int = 1, heuristic: str = "") -> Sear
                 solver.add_clause([var[b] for b in problem.candidate_bits if core >> b & 1])
             # an empty core only happens when a stop or an undecided check cut the growth short
     return problem.result("ihs", found, True, problem.cost(found[0]), rounds)
-
-
-def _unfinished(
-    problem: ExplanationProblem, found: list[int], lower: float, rounds: int
-) -> SearchResult:
-    if not found:
-        found = [problem.incumbent()]
-    return problem.result(
-        "ihs", found, False, lower, rounds, "stopped before optimality was proven"
-    )

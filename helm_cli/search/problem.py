@@ -141,6 +141,15 @@ class ExplanationProblem:
         """Revealing every relevant predicate: always an explanation (see module docstring)."""
         return self.candidates
 
+    def unfinished(
+        self, method: str, found: Sequence[int], lower_bound: float, expanded: int, message: str
+    ) -> SearchResult:
+        """The result of a search that stopped early: what it found, else the incumbent."""
+        if not found:
+            found = [self.incumbent()]
+            message += "; returning the set of every relevant predicate"
+        return self.result(method, found, False, lower_bound, expanded, message)
+
     def result(
         self,
         method: str,

@@ -55,10 +55,7 @@ def best_first(
             if len(frontier) > max_frontier:  # a resource limit, reported like a timeout
                 message = f"frontier exceeded {max_frontier:,} nodes; stopped unproven"
                 problem.request_stop()
-            if not found:
-                found.append(problem.incumbent())
-                message += "; returning the set of every relevant predicate"
-            return problem.result(method, found, False, lower, expanded, message)
+            return problem.unfinished(method, found, lower, expanded, message)
         f, g, size, _, mask, last, unrefuted = heapq.heappop(frontier)
         if not unrefuted:
             if not is_superset_of_any(mask, found):
