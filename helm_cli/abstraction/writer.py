@@ -12,7 +12,6 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 
 from helm_cli.loading.task import (
-    ROOT_TYPE,
     ActionSchema,
     AtomSchema,
     Task,
@@ -164,6 +163,3 @@ def write_abstract(
         + ")\n"
     )
     return AbstractFiles(domain_text, problem_text, tuple(uncertain))
-
-
-__all__ = ["ROOT_TYPE", "AbstractFiles", "write_abstract"]

@@ -9,7 +9,7 @@ the complement of :meth:`CompiledTask.atoms_of`.
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Iterator, Sequence
+from collections.abc import Callable, Iterable, Iterator, Sequence
 from dataclasses import dataclass
 
 from helm_cli.errors import PDDLSemanticError, SourceLocation
@@ -158,7 +158,9 @@ class CompiledTask:
         self._actions[key] = action
         return action
 
-    def _cost(self, schema: ActionSchema, sub: object) -> float:
+    def _cost(
+        self, schema: ActionSchema, sub: Callable[[tuple[str, ...]], tuple[str, ...]]
+    ) -> float:
         if not self.task.domain.uses_action_costs:
             return 1.0
         term = schema.cost
@@ -167,7 +169,7 @@ class CompiledTask:
         if term.constant is not None:
             return term.constant
         assert term.function is not None
-        key = (term.function, *sub(term.args))  # type: ignore[operator]
+        key = (term.function, *sub(term.args))
         value = self.task.problem.function_values.get(key)
         if value is None:
             raise PDDLSemanticError(

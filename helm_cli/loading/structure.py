@@ -13,6 +13,7 @@ from collections.abc import Callable, Iterator
 
 from helm_cli.errors import PDDLSemanticError, PDDLSyntaxError, SourceLocation, UnsupportedError
 from helm_cli.loading.sexpr import SList, Token
+from helm_cli.loading.task import ROOT_TYPE
 
 _ADL_HINT = (
     "compile it away first (e.g. with one action per case); helm-cli handles STRIPS with "
@@ -54,7 +55,6 @@ _UNSUPPORTED_SECTIONS: dict[str, tuple[str, str]] = {
 _ARITHMETIC = {"+", "-", "*", "/"}
 # lists whose token arguments are not terms (they are left to the parser to judge)
 _CONNECTIVES = {"and", "not", "or", "imply", "forall", "exists", "when", "increase", "decrease"}
-_ROOT_TYPE = "object"
 
 
 def _at(file: str, node: SList | Token) -> SourceLocation:
@@ -313,7 +313,7 @@ def _name(action: SList) -> str:
 
 def _declared_types(define: SList) -> dict[str, Token | None]:
     """Every type of the domain (declared, or used as a supertype in ``:types``) → where."""
-    types: dict[str, Token | None] = {_ROOT_TYPE: None}
+    types: dict[str, Token | None] = {ROOT_TYPE: None}
     section = define.section(":types")
     for token, _ in typed_items(section.items[1:] if section else []):
         types.setdefault(token.text, token)
@@ -373,7 +373,7 @@ def _check_types_used(file: str, define: SList) -> None:
     declared = _declared_types(define)
     for token, where in _type_uses(define):
         if token.text not in declared:
-            names = ", ".join(t for t in declared if t != _ROOT_TYPE) or "none"
+            names = ", ".join(t for t in declared if t != ROOT_TYPE) or "none"
             raise PDDLSemanticError(
                 f"unknown type '{token.text}' in {where}",
                 _at(file, token),

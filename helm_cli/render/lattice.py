@@ -9,7 +9,7 @@ from rich.table import Table
 from rich.text import Text
 
 from helm_cli.abstraction.consistency import FoilStatus
-from helm_cli.abstraction.report import LatticeReport
+from helm_cli.abstraction.report import LIST_LIMIT, LatticeReport
 from helm_cli.semantics.abstract import Verdict
 
 _STYLE = {Verdict.VALID: "green", Verdict.INVALID: "red", Verdict.UNDECIDED: "yellow"}
@@ -86,11 +86,12 @@ def lattice_text(report: LatticeReport) -> RenderableType:
     line = Text(f"\n{kind}: {lattice.size()} nodes")
     if not report.nodes and not lattice.complete:
         line.append(
-            " (more than 64: not listed; the table shows the robot's model and the maximal levels)"
+            f" (more than {LIST_LIMIT}: not listed; the table shows the robot's model"
+            " and the maximal levels)"
         )
     elif not report.nodes:
         line.append(
-            " (more than 64: not listed; the table shows the robot's model, the top,"
+            f" (more than {LIST_LIMIT}: not listed; the table shows the robot's model, the top,"
             " and the top minus each predicate)"
         )
     parts.append(line)

@@ -90,8 +90,6 @@ class AbstractChecker:
         self.conflict_budget = conflict_budget
         # bounded: searches visit millions of models; a projection is a few ANDs to redo
         self._hidden: OrderedDict[int, tuple[int, int]] = OrderedDict()
-        self.checks = 0  # number of (plan, model) decisions made: reported by the searches
-        self.sat_calls = 0
 
     def hidden_atoms(self, lam: int) -> int:
         version = self.compiled.version
@@ -105,10 +103,14 @@ class AbstractChecker:
             self._hidden.move_to_end(lam)
         return cached[1]
 
-    def projected(self, actions: Sequence[GroundAction], lam: int) -> list[ProjectedStep]:
-        """The plan's actions as the user in ``M_Λ`` sees them."""
+    def view(
+        self, actions: Sequence[GroundAction], lam: int
+    ) -> tuple[list[ProjectedStep], int, int, int]:
+        """The plan's actions, the initial state and the goal (+, -) as the user in ``M_Λ``
+        sees them; one projection per check, on the hot path of every search."""
         visible = ~self.hidden_atoms(lam)
-        return [
+        c = self.compiled
+        steps = [
             ProjectedStep(
                 a,
                 a.pre_pos & visible,
@@ -119,13 +121,10 @@ class AbstractChecker:
             )
             for a in actions
         ]
+        return steps, c.init & visible, c.goal_pos & visible, c.goal_neg & visible
 
     def check(self, actions: Sequence[GroundAction], lam: int) -> ModelCheck:
-        self.checks += 1
-        steps = self.projected(actions, lam)
-        visible = ~self.hidden_atoms(lam)
-        c = self.compiled
-        init, goal_pos, goal_neg = c.init & visible, c.goal_pos & visible, c.goal_neg & visible
+        steps, init, goal_pos, goal_neg = self.view(actions, lam)
         if self.semantics is Semantics.STRICT:
             return self._strict(steps, init, goal_pos, goal_neg)
         return self._noop(steps, init, goal_pos, goal_neg)
@@ -198,10 +197,8 @@ class AbstractChecker:
         Steps are listed when they certainly cannot apply because of a literal over a predicate
         in ``revealed``: the "why it now fails" of an explanation.
         """
-        steps = self.projected(actions, lam)
-        visible = ~self.hidden_atoms(lam)
+        steps, init, gp, gn = self.view(actions, lam)
         c = self.compiled
-        init, gp, gn = c.init & visible, c.goal_pos & visible, c.goal_neg & visible
         revealed_atoms = c.atoms_of(revealed)
         if self.semantics is Semantics.STRICT:
             state, failure = self._progress_strict(steps, init)
@@ -235,7 +232,6 @@ class AbstractChecker:
             return ModelCheck(Verdict.VALID, "three-valued")
         if self._witness(steps, init, gp, gn):
             return ModelCheck(Verdict.VALID, "witness")
-        self.sat_calls += 1
         answer = encode_and_solve(
             [
                 (s.action.equalities_hold, s.pre_pos, s.pre_neg, s.add, s.delete, s.uncertain)

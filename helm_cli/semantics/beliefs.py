@@ -17,12 +17,10 @@ from helm_cli.semantics.validation import Semantics
 def belief_check(
     checker: AbstractChecker, actions: Sequence[GroundAction], lam: int, max_states: int = 1 << 16
 ) -> ModelCheck:
-    visible = ~checker.hidden_atoms(lam)
-    c = checker.compiled
-    belief = {c.init & visible}
-    goal_pos, goal_neg = c.goal_pos & visible, c.goal_neg & visible
+    steps, init, goal_pos, goal_neg = checker.view(actions, lam)
+    belief = {init}
     strict = checker.semantics is Semantics.STRICT
-    for index, s in enumerate(checker.projected(actions, lam), start=1):
+    for index, s in enumerate(steps, start=1):
         action = s.action
         successors: set[int] = set()
         for state in belief:
