@@ -12,8 +12,8 @@ from helm_cli.abstraction.writer import write_abstract
 from helm_cli.cli.common import (
     ExitCode,
     emit_json,
-    existing_file,
     handle_errors,
+    input_file,
     json_option,
     semantics_option,
 )
@@ -24,12 +24,12 @@ from helm_cli.semantics.validation import Semantics
 
 
 @click.command("abstract")
-@click.argument("domain", type=existing_file)
-@click.argument("problem", type=existing_file)
+@click.argument("domain", type=input_file)
+@click.argument("problem", type=input_file)
 @click.option("--node", metavar="P1,P2,...", help="The predicates the user does not know (Λ).")
 @click.option("--level", help="A level of --lattice instead of --node.")
 @click.option(
-    "--lattice", "lattice_file", type=existing_file, help="Custom lattice TOML (with --level)."
+    "--lattice", "lattice_file", type=input_file, help="Custom lattice TOML (with --level)."
 )
 @click.option(
     "--out", "out_dir", required=True, type=click.Path(file_okay=False), help="Output folder."

@@ -18,7 +18,7 @@ import click
 from rich.progress import Progress
 
 from helm_cli.abstraction.setup import LatticeChoice
-from helm_cli.cli.common import ExitCode, existing_file, handle_errors, stderr
+from helm_cli.cli.common import ExitCode, handle_errors, input_file, stderr
 from helm_cli.cli.explain import exit_code
 from helm_cli.errors import HelmError, OptionError
 from helm_cli.explain.request import ExplainRequest, run_explain
@@ -139,7 +139,7 @@ def _jobs(manifest: str) -> Iterator[tuple[int, str, str]]:
 
 
 @click.command("batch")
-@click.argument("manifest", type=existing_file)
+@click.argument("manifest", type=input_file)
 @click.option(
     "--jobs", "-j", type=int, default=1, show_default=True, help="Parallel worker processes."
 )

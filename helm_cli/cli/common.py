@@ -89,7 +89,7 @@ json_option = click.option(
     "--json", "as_json", is_flag=True, help="Print one JSON document, nothing else."
 )
 
-existing_file = click.Path(exists=False, dir_okay=False, path_type=str)
+input_file = click.Path(exists=False, dir_okay=False, path_type=str)
 
 
 def lattice_options(command: Callable[P, R]) -> Callable[P, R]:
@@ -99,7 +99,7 @@ def lattice_options(command: Callable[P, R]) -> Callable[P, R]:
             "--abstract", "abstract", metavar="P1,P2,...", help="Abstractable predicates ℙ."
         ),
         click.option(
-            "--abstract-file", type=existing_file, help="ℙ from a file, one predicate per line."
+            "--abstract-file", type=input_file, help="ℙ from a file, one predicate per line."
         ),
         click.option(
             "--abstract-random",
@@ -111,7 +111,7 @@ def lattice_options(command: Callable[P, R]) -> Callable[P, R]:
         click.option(
             "--lattice",
             "lattice_file",
-            type=existing_file,
+            type=input_file,
             help="Custom lattice: TOML with [levels.NAME] unknown = [...].",
         ),
     ]

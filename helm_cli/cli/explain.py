@@ -13,8 +13,8 @@ from helm_cli.cli.common import (
     ExitCode,
     conflict_budget_option,
     emit_json,
-    existing_file,
     handle_errors,
+    input_file,
     json_option,
     lattice_options,
     semantics_option,
@@ -42,10 +42,10 @@ def exit_code(report: ExplainReport) -> ExitCode:
 
 
 @click.command("explain")
-@click.argument("domain", type=existing_file)
-@click.argument("problem", type=existing_file)
-@click.argument("foils", nargs=-1, required=True, type=existing_file)
-@click.option("--plan", type=existing_file, help="The robot's plan; must be valid.")
+@click.argument("domain", type=input_file)
+@click.argument("problem", type=input_file)
+@click.argument("foils", nargs=-1, required=True, type=input_file)
+@click.option("--plan", type=input_file, help="The robot's plan; must be valid.")
 @lattice_options
 @click.option("--user", help="Explain to this level of --lattice instead of 𝕄_min.")
 @click.option(
@@ -70,7 +70,7 @@ def exit_code(report: ExplainReport) -> ExitCode:
 @click.option(
     "--cost-model", type=click.Choice(list(COST_MODELS)), default="updates", show_default=True
 )
-@click.option("--costs", "costs_file", type=existing_file, help="TOML/YAML: predicate = cost.")
+@click.option("--costs", "costs_file", type=input_file, help="TOML/YAML: predicate = cost.")
 @click.option(
     "--timeout",
     type=float,

@@ -13,8 +13,8 @@ from helm_cli.cli.common import (
     ExitCode,
     conflict_budget_option,
     emit_json,
-    existing_file,
     handle_errors,
+    input_file,
     json_option,
     lattice_options,
     semantics_option,
@@ -28,9 +28,9 @@ from helm_cli.semantics.validation import Semantics
 
 
 @click.command("lattice")
-@click.argument("domain", type=existing_file)
-@click.argument("problem", type=existing_file)
-@click.argument("foils", nargs=-1, type=existing_file)
+@click.argument("domain", type=input_file)
+@click.argument("problem", type=input_file)
+@click.argument("foils", nargs=-1, type=input_file)
 @lattice_options
 @semantics_option
 @conflict_budget_option

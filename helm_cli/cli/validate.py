@@ -7,8 +7,8 @@ import click
 from helm_cli.cli.common import (
     ExitCode,
     emit_json,
-    existing_file,
     handle_errors,
+    input_file,
     json_option,
     semantics_option,
     stdout,
@@ -21,9 +21,9 @@ from helm_cli.semantics.validation import Semantics, validate
 
 
 @click.command("validate")
-@click.argument("domain", type=existing_file)
-@click.argument("problem", type=existing_file)
-@click.argument("plans", nargs=-1, required=True, type=existing_file)
+@click.argument("domain", type=input_file)
+@click.argument("problem", type=input_file)
+@click.argument("plans", nargs=-1, required=True, type=input_file)
 @semantics_option
 @json_option
 @handle_errors
