@@ -27,8 +27,7 @@ install: pyproject.toml | $(BIN)/python
 	touch $(VENV)/.test $(VENV)/.base
 
 demo: $(VENV)/.base
-	$(BIN)/helm-cli validate domains/rover-battery.pddl problems/rover-battery.pddl plans/rover-battery.plan foils/rover-battery-direct.plan || test $$? -eq 1
-	$(BIN)/helm-cli explain domains/rover-battery.pddl problems/rover-battery.pddl foils/rover-battery-direct.plan --plan plans/rover-battery.plan --lattice domains/rover-battery-levels.toml
+	$(BIN)/helm-cli demo
 
 lint: $(VENV)/.test
 	$(BIN)/ruff check helm_cli tests benchmarks scripts

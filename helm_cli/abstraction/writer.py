@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 from dataclasses import dataclass
+from pathlib import Path
 
 from helm_cli.loading.task import (
     ActionSchema,
@@ -28,6 +29,15 @@ class AbstractFiles:
     domain: str
     problem: str
     uncertain_actions: tuple[str, ...]
+
+
+def save(files: AbstractFiles, folder: Path) -> tuple[Path, Path]:
+    """Write ``folder/domain.pddl`` and ``folder/problem.pddl``, creating the folder."""
+    folder.mkdir(parents=True, exist_ok=True)
+    domain, problem = folder / "domain.pddl", folder / "problem.pddl"
+    domain.write_text(files.domain, encoding="utf-8")
+    problem.write_text(files.problem, encoding="utf-8")
+    return domain, problem
 
 
 def _typed(items: Iterable[TypedName], variables: bool = True, typing: bool = True) -> str:

@@ -1,4 +1,4 @@
-"""`helm-cli abstract DOMAIN PROBLEM (--node P1,P2 | --level NAME) --out DIR`"""
+"""`helm-cli abstract DOMAIN PROBLEM (--node P1,P2 | --level NAME | --all) --out DIR`"""
 
 from __future__ import annotations
 
@@ -6,20 +6,24 @@ from pathlib import Path
 
 import click
 
+from helm_cli.abstraction.export import MAX_WRITTEN_NODES, NamedNode, nodes_to_write
 from helm_cli.abstraction.lattice import read_lattice
 from helm_cli.abstraction.predicates import check_names
-from helm_cli.abstraction.writer import write_abstract
+from helm_cli.abstraction.setup import LatticeChoice, build_lattice
+from helm_cli.abstraction.writer import save, write_abstract
 from helm_cli.cli.common import (
     ExitCode,
     emit_json,
     handle_errors,
     input_file,
     json_option,
+    lattice_options,
     semantics_option,
 )
 from helm_cli.compiling.compiled import CompiledTask
 from helm_cli.errors import OptionError
 from helm_cli.loading.load import load_task
+from helm_cli.loading.task import Task
 from helm_cli.semantics.validation import Semantics
 
 
@@ -29,8 +33,19 @@ from helm_cli.semantics.validation import Semantics
 @click.option("--node", metavar="P1,P2,...", help="The predicates the user does not know (Λ).")
 @click.option("--level", help="A level of --lattice instead of --node.")
 @click.option(
-    "--lattice", "lattice_file", type=input_file, help="Custom lattice TOML (with --level)."
+    "--all",
+    "all_nodes",
+    is_flag=True,
+    help="Every level of --lattice, or the top --depth levels of the complete lattice over ℙ, "
+    "one folder each.",
 )
+@click.option(
+    "--depth",
+    type=click.IntRange(min=1),
+    metavar="K",
+    help=f"With --all and ℙ options: the top K levels only (at most {MAX_WRITTEN_NODES} nodes).",
+)
+@lattice_options
 @click.option(
     "--out", "out_dir", required=True, type=click.Path(file_okay=False), help="Output folder."
 )
@@ -42,20 +57,41 @@ def abstract_command(
     problem: str,
     node: str | None,
     level: str | None,
+    all_nodes: bool,
+    depth: int | None,
+    abstract: str | None,
+    abstract_file: str | None,
+    abstract_random: float | None,
+    seed: int | None,
     lattice_file: str | None,
     out_dir: str,
     semantics: str,
     as_json: bool,
 ) -> int:
-    """Write the abstract domain and problem of one lattice node as PDDL.
+    """Write abstract models as PDDL: one node (--node, --level) or a whole lattice (--all).
 
     Under noop, uncertain actions get FOND effects (oneof (and EFFECTS) (and)); under strict the
     deterministic projection is written.
     """
     task = load_task(domain, problem)
-    if (node is None) == (level is None):
+    if (node is not None) + (level is not None) + all_nodes != 1:
         raise OptionError(
-            "give exactly one of --node and --level", None, "e.g. --node have_soil_analysis"
+            "give exactly one of --node, --level and --all", None, "e.g. --node have_soil_analysis"
+        )
+    space = (abstract, abstract_file, abstract_random, seed)
+    if not all_nodes and any(x is not None for x in space):
+        raise OptionError(
+            "ℙ options (--abstract, --abstract-file, --abstract-random, --seed) go with --all",
+            None,
+            "for one node, name its predicates with --node",
+        )
+    if depth is not None and not all_nodes:
+        raise OptionError("--depth goes with --all", None, "add --all, or drop --depth")
+    if all_nodes:
+        compiled = CompiledTask(task)
+        lattice = build_lattice(compiled, LatticeChoice(*space, lattice_file))
+        return _write_all(
+            task, nodes_to_write(lattice, compiled, depth), semantics, out_dir, as_json
         )
     if node is not None:
         hidden = check_names(task.domain, node.split(","))
@@ -74,11 +110,7 @@ def abstract_command(
         hidden = compiled.predicate_names(found.unknown)
         label = f"level {level}"
     files = write_abstract(task, hidden, Semantics(semantics), label)
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    domain_path, problem_path = out / "domain.pddl", out / "problem.pddl"
-    domain_path.write_text(files.domain, encoding="utf-8")
-    problem_path.write_text(files.problem, encoding="utf-8")
+    domain_path, problem_path = save(files, Path(out_dir))
     if as_json:
         emit_json(
             {
@@ -96,4 +128,37 @@ def abstract_command(
         click.echo(
             f"unknown predicates: {', '.join(hidden) or 'none'}; uncertain actions: {uncertain}"
         )
+    return ExitCode.OK
+
+
+def _write_all(
+    task: Task, nodes: list[NamedNode], semantics: str, out_dir: str, as_json: bool
+) -> int:
+    written = []
+    for named in nodes:
+        files = write_abstract(task, named.unknown, Semantics(semantics), named.label)
+        domain_path, problem_path = save(files, Path(out_dir) / named.folder)
+        written.append(
+            {
+                "name": named.folder,
+                "unknown": list(named.unknown),
+                "domain": str(domain_path),
+                "problem": str(problem_path),
+                "uncertain_actions": list(files.uncertain_actions),
+            }
+        )
+    if as_json:
+        emit_json(
+            {
+                "schema": "helm-cli/abstract-all/1",
+                "out": out_dir,
+                "semantics": semantics,
+                "nodes": written,
+            }
+        )
+        return ExitCode.OK
+    click.echo(f"wrote {len(written)} nodes under {out_dir}/ (domain.pddl and problem.pddl each)")
+    for entry in written:
+        unknown = ", ".join(entry["unknown"]) or "none"
+        click.echo(f"  {entry['name']}/: unknown {unknown}")
     return ExitCode.OK

@@ -1,0 +1,1 @@
+"""Shipped examples and the scenarios `helm-cli demo` runs over them."""
