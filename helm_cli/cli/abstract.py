@@ -74,10 +74,6 @@ def abstract_command(
     deterministic projection is written.
     """
     task = load_task(domain, problem)
-    if (node is not None) + (level is not None) + all_nodes != 1:
-        raise OptionError(
-            "give exactly one of --node, --level and --all", None, "e.g. --node have_soil_analysis"
-        )
     space = (abstract, abstract_file, abstract_random, seed)
     if not all_nodes and any(x is not None for x in space):
         raise OptionError(
@@ -87,6 +83,10 @@ def abstract_command(
         )
     if depth is not None and not all_nodes:
         raise OptionError("--depth goes with --all", None, "add --all, or drop --depth")
+    if (node is not None) + (level is not None) + all_nodes != 1:
+        raise OptionError(
+            "give exactly one of --node, --level and --all", None, "e.g. --node have_soil_analysis"
+        )
     if all_nodes:
         compiled = CompiledTask(task)
         lattice = build_lattice(compiled, LatticeChoice(*space, lattice_file))
