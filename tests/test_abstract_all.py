@@ -36,7 +36,7 @@ GROCERY = (REPO / "domains" / "grocery.pddl", REPO / "problems" / "grocery.pddl"
 GROCERY_LEVELS = REPO / "domains" / "grocery-levels.toml"
 ROVER = (REPO / "domains" / "rover-battery.pddl", REPO / "problems" / "rover-battery.pddl")
 ROVER_LEVELS = REPO / "domains" / "rover-battery-levels.toml"
-FOILS = sorted((REPO / "foils").glob("grocery-*.plan")) + [REPO / "plans" / "grocery.plan"]
+FOILS = [*sorted((REPO / "foils").glob("grocery-*.plan")), REPO / "plans" / "grocery.plan"]
 
 
 def run(*args: str | Path) -> Result:
