@@ -75,7 +75,7 @@ def foil_path(name: str) -> Path:
     return REPO / "foils" / f"{name}.plan"
 
 
-# the independent reference -------------------------------------------------------------------
+# the independent reference ------------------------------------------------------------------------
 
 
 def _literals(formula: Any) -> Iterator[tuple[str, str]]:
@@ -189,7 +189,7 @@ def test_each_level_gets_a_different_explanation_for_its_own_foil() -> None:
     assert len(set(own)) == len(own)
 
 
-# the example itself ---------------------------------------------------------------------------
+# the example itself -------------------------------------------------------------------------------
 
 
 def _cheapest_plan(compiled: CompiledTask, allowed: set[str]) -> float | None:
@@ -229,7 +229,7 @@ def test_the_lattice_is_a_chain_of_the_geometric_predicates() -> None:
     assert levels["designer"] < levels["operator"] < levels["naive"] == frozenset(DESIGNED_COSTS)
 
 
-# helm-cli explain ---------------------------------------------------------------------------
+# helm-cli explain ---------------------------------------------------------------------------------
 
 
 def explain(*args: str) -> Result:
