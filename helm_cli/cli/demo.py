@@ -19,9 +19,10 @@ from helm_cli.demo.scenarios import SCENARIOS
 @json_option
 @handle_errors
 def demo_command(scenario: str | None, as_json: bool) -> int:
-    """Run a shipped example (all of them without SCENARIO), printing each command, then its output.
+    """Run the shipped examples: each command as you can copy it, then its output.
 
-    Exit 0 when every step ends as the example documents, 4 when one does not (a bug).
+    SCENARIO is one example (default: all of them). Exit 0 when every step ends as the example
+    documents, 4 when one does not (a bug).
     """
     group = click.get_current_context().find_root().command
     root, cwd = examples_root(), Path.cwd()
@@ -33,7 +34,7 @@ def demo_command(scenario: str | None, as_json: bool) -> int:
             click.echo(("\n" if number else "") + f"== {current.name}: {current.title}")
         runs = []
         for step in current.steps:
-            argv = step_argv(step, root, cwd)
+            argv = step_argv(step, root, cwd) + (("--json",) if as_json else ())
             if not as_json:
                 click.echo(f"\n# {step.say}")
                 click.echo(f"$ {command_line(argv)}")
