@@ -1,0 +1,1 @@
+"""Foil generation: plans a user could propose that the robot's model refutes."""

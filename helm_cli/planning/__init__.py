@@ -1,0 +1,1 @@
+"""Robot plans from classical planners, run as separate processes through unified-planning."""
