@@ -94,6 +94,15 @@ input_file = click.Path(exists=False, dir_okay=False, path_type=str)
 
 def lattice_options(command: Callable[P, R]) -> Callable[P, R]:
     """ℙ options and --lattice, shared by lattice, abstract and explain."""
+    return lattice_options_seeded("Seed for --abstract-random (default 0).")(command)
+
+
+def lattice_options_seeded(seed_help: str) -> Callable[[Callable[P, R]], Callable[P, R]]:
+    """The same options, where ``--seed`` also seeds something else (``foils``)."""
+    return functools.partial(_lattice_options, seed_help=seed_help)
+
+
+def _lattice_options(command: Callable[P, R], seed_help: str) -> Callable[P, R]:
     decorators = [
         click.option(
             "--abstract", "abstract", metavar="P1,P2,...", help="Abstractable predicates ℙ."
@@ -107,7 +116,7 @@ def lattice_options(command: Callable[P, R]) -> Callable[P, R]:
             metavar="FRACTION",
             help="ℙ: this fraction of the domain's predicates, picked with --seed.",
         ),
-        click.option("--seed", type=int, help="Seed for --abstract-random (default 0)."),
+        click.option("--seed", type=int, help=seed_help),
         click.option(
             "--lattice",
             "lattice_file",

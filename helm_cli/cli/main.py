@@ -8,7 +8,9 @@ from helm_cli import __version__
 from helm_cli.cli.abstract import abstract_command
 from helm_cli.cli.batch import batch_command
 from helm_cli.cli.explain import explain_command
+from helm_cli.cli.foils import foils_command
 from helm_cli.cli.lattice import lattice_command
+from helm_cli.cli.plan import plan_command
 from helm_cli.cli.validate import validate_command
 
 
@@ -24,6 +26,8 @@ for command in (
     abstract_command,
     explain_command,
     batch_command,
+    plan_command,
+    foils_command,
 ):
     cli.add_command(command)
 

@@ -5,8 +5,8 @@ The user at node ``Λ`` plans in their own model. Its ``strict`` projection (eve
 robot's planner solves it; a plan of the projection of any ``Λ' ⊆ Λ`` is valid in ``M_Λ'`` under
 both semantics (apply every step) and so, by monotonicity, in ``M_Λ``. The ones that fail in the
 robot's model are foils. One planner run per node: ``Λ`` itself first, then seeded random
-sub-models of it (each predicate of ``Λ`` kept unknown with probability 1/2), two per wanted foil
-and at least four; the robot's own model is never planned in (its plans are valid).
+sub-models of it (each predicate of ``Λ`` kept unknown with probability 1/2), three per wanted
+foil and at least six; the robot's own model is never planned in (its plans are valid).
 """
 
 from __future__ import annotations
@@ -23,22 +23,26 @@ from helm_cli.loading.plans import parse_plan_text
 from helm_cli.planning.fast_downward import CONFIGURATIONS, find_plan
 from helm_cli.semantics.validation import Semantics
 
-NODES_PER_FOIL = 2
-MIN_NODES = 4
+NODES_PER_FOIL = 3
+MIN_NODES = 6
 
 
 def planning_nodes(context: FoilContext, rng: random.Random) -> Iterator[int]:
-    """``Λ``, then distinct seeded non-empty sub-models of it, bounded."""
+    """``Λ``, then distinct seeded sub-models of it, bounded; nodes whose projected goal is
+    empty are passed over (their plan is the empty plan, which is no foil)."""
     budget = max(MIN_NODES, NODES_PER_FOIL * context.n)
     singles = [1 << i for i in bits(context.node)]
     seen: set[int] = set()
+    planned = 0
     node = context.node
     for _ in range(8 * budget):  # redraws of a seen node are cheap; bound them too
-        if len(seen) == budget or not node:
+        if planned == budget:
             return
         if node not in seen:
             seen.add(node)
-            yield node
+            if node and context.compiled.goal_predicates & ~node:
+                planned += 1
+                yield node
         node = sum(single for single in singles if rng.random() < 0.5)
 
 
@@ -64,7 +68,7 @@ def abstract_plans(context: FoilContext, rng: random.Random) -> Iterator[Candida
             body = "".join(step + "\n" for step in result.steps)
             actions = compile_plan(compiled, parse_plan_text(body, f"<plan in node {label}>"))
             source = (
-                f"{result.planner} {configuration} plan in the strict projection of node "
-                f"{label} ({len(actions)} steps)"
+                f"{result.planner} {configuration} plan in the strict projection of the node "
+                f"it was made in ({len(actions)} steps)"
             )
             yield Candidate(actions, "abstract-plan", "plan", node, source)
