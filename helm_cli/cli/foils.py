@@ -72,9 +72,16 @@ def chosen_node(lattice: Lattice, level: str | None, lattice_file: str | None) -
 @click.option(
     "--timeout",
     type=click.FloatRange(min=0, min_open=True),
-    default=30.0,
+    default=60.0,
     show_default=True,
-    help="Seconds per planner run (the robot's plan, each abstract plan).",
+    help="Seconds for planning the robot's plan when --plan is not given (exit 3 past it).",
+)
+@click.option(
+    "--abstract-timeout",
+    type=click.FloatRange(min=0, min_open=True),
+    default=PlannerOptions.timeout,
+    show_default=True,
+    help="Seconds per planner run of the abstract-plan generator.",
 )
 @click.option(
     "--max-candidates", type=click.IntRange(min=1), help="Stop after this many candidates."
@@ -98,6 +105,7 @@ def foils_command(
     generator: str,
     planner: str,
     timeout: float,
+    abstract_timeout: float,
     max_candidates: int | None,
     semantics: str,
     conflict_budget: int,
@@ -139,7 +147,7 @@ def foils_command(
         seed or 0,
         generator,
         node_label=label,
-        planner=PlannerOptions(planner, timeout),
+        planner=PlannerOptions(planner, abstract_timeout),
         max_candidates=max_candidates,
     )
     paths = write_foils(generation, out)

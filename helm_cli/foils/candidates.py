@@ -10,17 +10,30 @@ from __future__ import annotations
 
 import random
 from collections.abc import Callable, Iterator
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from helm_cli.compiling.compiled import CompiledTask, GroundAction
 
 
 @dataclass(frozen=True)
 class PlannerOptions:
-    """How the abstract-plan generator (and a missing robot plan) calls the planner."""
+    """How the abstract-plan generator calls the planner. Abstract projections can be hard for
+    lama-first (sokoban's run out of any budget), so each run gets a short time limit; a run
+    that hits it makes the result depend on the machine's speed, which is why runs are counted.
+    """
 
     planner: str = "fast-downward"
-    timeout: float | None = 30.0
+    timeout: float | None = 5.0
+
+
+@dataclass
+class PlannerRuns:
+    """Planner runs by status, filled in by the generator (mutable: the stream's side record)."""
+
+    counts: dict[str, int] = field(default_factory=dict)
+
+    def add(self, status: str) -> None:
+        self.counts[status] = self.counts.get(status, 0) + 1
 
 
 @dataclass(frozen=True)
@@ -32,6 +45,7 @@ class FoilContext:
     node_label: str
     n: int  # how many foils are wanted: generators scale their budget with it
     planner: PlannerOptions
+    runs: PlannerRuns = field(default_factory=PlannerRuns, compare=False)
 
 
 @dataclass(frozen=True)

@@ -26,6 +26,7 @@ from helm_cli.foils.candidates import (
     FoilContext,
     Generator,
     PlannerOptions,
+    PlannerRuns,
     steps_key,
 )
 from helm_cli.foils.mixed import interleave
@@ -85,6 +86,11 @@ class FoilGeneration:
     invalid_at_node: int
     undecided: int
     seconds: float
+    planner_runs: tuple[tuple[str, int], ...] = ()  # (status, count), sorted: abstract plans
+
+    @property
+    def planner_timeouts(self) -> int:
+        return dict(self.planner_runs).get("timeout", 0)
 
     @property
     def kept(self) -> int:
@@ -148,7 +154,9 @@ def generate_foils(
                 "foils are perturbations of a valid plan; check the plan with helm-cli validate",
             )
     label = node_label or "{" + ", ".join(compiled.predicate_names(node)) + "}"
-    context = FoilContext(compiled, robot, robot_name, node, label, n, planner or PlannerOptions())
+    runs = PlannerRuns()
+    options = planner or PlannerOptions()
+    context = FoilContext(compiled, robot, robot_name, node, label, n, options, runs)
     rng = random.Random(f"helm-cli foils:{seed}:{generator}")
     seen = {steps_key(robot)}
     kept: list[tuple[Candidate, str]] = []
@@ -198,6 +206,7 @@ def generate_foils(
         invalid_at_node=invalid_node,
         undecided=undecided,
         seconds=time.monotonic() - started,
+        planner_runs=tuple(sorted(runs.counts.items())),
     )
 
 

@@ -178,9 +178,9 @@ def find_plan(
     if status.solved and result.plan is not None:
         steps = tuple(_step_text(a) for a in result.plan.actions)
     message = ""
-    if not status.solved:
-        errors = [m.message for m in result.log_messages or () if m.level.name == "ERROR"]
-        message = " ".join(" ".join(errors).split()[-40:])
+    if not status.solved:  # Fast Downward reports on stdout (UP's INFO log) as often as on stderr
+        logs = " ".join(m.message for m in result.log_messages or ())
+        message = " ".join(logs.split()[-30:])
     return PlanResult(
         status=status,
         steps=steps,

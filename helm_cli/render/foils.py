@@ -40,6 +40,7 @@ def foils_json(
             "duplicates": generation.duplicates,
         },
         "status": generation.status.value,
+        "planner_runs": dict(generation.planner_runs),
         "foils": [
             {
                 "file": str(path),
@@ -70,6 +71,14 @@ def foils_text(generation: FoilGeneration, paths: Sequence[Path], out_dir: str) 
         f"the robot's model, {g.invalid_at_node} invalid in node {g.node_label}, "
         f"{g.undecided} undecided; {g.duplicates} duplicates skipped"
     )
+    if g.planner_runs:
+        runs = ", ".join(f"{count} {status}" for status, count in g.planner_runs)
+        lines.append(f"planner runs (abstract plans): {runs}")
+    if g.planner_timeouts:
+        lines.append(
+            "note: planner runs hit --abstract-timeout; on a slower machine other runs may too, "
+            "and then the foils differ"
+        )
     lines.append(f"generator {g.generator}, seed {g.seed}; {g.seconds:.2f} s")
     if g.kept < g.requested:
         lines.append(f"found only {g.kept} of {g.requested} foils: the candidates ran out")
