@@ -16,9 +16,10 @@ $(VENV)/.base: pyproject.toml | $(BIN)/python
 	$(BIN)/python -m pip install -q -e .
 	touch $@
 
-# test extras: pytest, hypothesis, pytest-benchmark, mypy, ruff
+# test extras: pytest, hypothesis, pytest-benchmark, mypy, ruff; and the planners (the plan and
+# foils tests run Fast Downward, in separate processes; they skip when it is absent)
 $(VENV)/.test: pyproject.toml | $(BIN)/python
-	$(BIN)/python -m pip install -q -e '.[test]'
+	$(BIN)/python -m pip install -q -e '.[test,planners]'
 	touch $@ $(VENV)/.base
 
 # dev extras: test extras plus the optional GPL planners (separate processes, via unified-planning)
