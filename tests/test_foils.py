@@ -28,6 +28,9 @@ from typing import Any
 import pytest
 from click.testing import CliRunner, Result
 from conftest import PLANS, REPO, ipc_problem_path, require_benchmarks
+from hypothesis import HealthCheck, assume, event, given, settings
+from hypothesis import strategies as st
+from strategies import RandomTask, random_tasks
 from test_up_crosscheck import Step, plan_text, read_steps, reference_run
 
 from helm_cli.abstraction.predicates import random_predicates
@@ -38,7 +41,7 @@ from helm_cli.loading.load import load_task
 from helm_cli.loading.plans import read_plan
 from helm_cli.loading.task import AtomSchema, GroundAtom, Task
 from helm_cli.semantics.abstract import AbstractChecker
-from helm_cli.semantics.validation import Semantics
+from helm_cli.semantics.validation import Semantics, is_valid
 
 HAS_FD = importlib.util.find_spec("up_fast_downward") is not None
 needs_fd = pytest.mark.skipif(not HAS_FD, reason="planners extra (up-fast-downward) not installed")
@@ -289,6 +292,67 @@ def test_api_rejects_unknown_generator_and_missing_plan() -> None:
         generate_foils(compiled, read_plan(DEMO_PLAN), checker, 1, 2, 0, "nope")
     with pytest.raises(OptionError, match="needs the robot's plan"):
         generate_foils(compiled, None, checker, 1, 2, 0, "perturb")
+
+
+# a property on random STRIPS tasks ---------------------------------------------------------------
+
+
+def _is_perturbation(robot: list[Step], foil: list[Step], operation: str) -> bool:
+    """What each operation may do to the robot's plan, decided from the two step lists only."""
+    n = len(robot)
+    if operation in ("drop-step", "drop-block"):
+        sizes = [1] if operation == "drop-step" else range(2, n)
+        return any(
+            robot[:i] + robot[i + size :] == foil for size in sizes for i in range(n - size + 1)
+        )
+    if operation == "swap-steps":
+        return any(
+            [*robot[:i], robot[j], *robot[i + 1 : j], robot[i], *robot[j + 1 :]] == foil
+            for i in range(n)
+            for j in range(i + 1, n)
+        )
+    for i in range(n):
+        rest = robot[:i] + robot[i + 1 :]
+        if any([*rest[:j], robot[i], *rest[j:]] == foil for j in range(n)):
+            return True
+    return False
+
+
+@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.filter_too_much])
+@given(
+    random_tasks(),
+    st.lists(st.integers(0, 1000), min_size=2, max_size=8),
+    st.integers(0, 15) | st.just(-1),  # -1: every predicate unknown
+    st.sampled_from(SEMANTICS),
+    st.integers(0, 99),
+)
+def test_random_tasks_foils_are_perturbations_invalid_below_valid_at_node(
+    random_task: RandomTask, indices: list[int], node_bits: int, semantics: str, seed: int
+) -> None:
+    compiled = random_task.compiled()
+    robot = random_task.plan(compiled, indices)
+    mode = Semantics(semantics)
+    # the robot's plan must matter: valid, while doing nothing is not
+    assume(is_valid(compiled, robot, mode) and not is_valid(compiled, (), mode))
+    node = node_bits & ((1 << len(compiled.predicates)) - 1)
+    checker = AbstractChecker(compiled, mode)
+    generation = generate_foils(compiled, robot, checker, node, 3, seed, "perturb")
+    again = generate_foils(compiled, robot, checker, node, 3, seed, "perturb")
+    assert [f.text() for f in generation.foils] == [f.text() for f in again.foils]
+    task = random_task.task
+    robot_steps = [(a.name, a.args) for a in robot]
+    hidden = frozenset(compiled.predicate_names(node))
+    seen = set()
+    for foil in generation.foils:
+        steps = [(a.name, a.args) for a in foil.actions]
+        assert foil.steps == tuple(plan_text([s]).strip() for s in steps)
+        assert _is_perturbation(robot_steps, steps, foil.operation), foil.source
+        assert not reference_run(task, steps, mode is Semantics.STRICT).valid
+        assert abstract_valid(task, steps, hidden, mode is Semantics.STRICT)
+        seen.add(tuple(steps))
+    event(f"kept {generation.kept}")
+    assert len(seen) == generation.kept <= 3
+    assert generation.tried >= generation.kept
 
 
 # abstract plans and mixed (Fast Downward) -------------------------------------------------------
