@@ -8,6 +8,7 @@ import click
 
 from helm_cli.cli.common import ExitCode, emit_json, handle_errors, input_file, json_option
 from helm_cli.compiling.compiled import CompiledTask
+from helm_cli.errors import HelmError, SourceLocation
 from helm_cli.loading.load import load_task
 from helm_cli.planning.fast_downward import DEFAULT_PLANNER, PlannerStatus, find_plan
 from helm_cli.planning.output import check_planner_plan
@@ -65,7 +66,12 @@ def plan_command(
     result = find_plan(domain, problem, optimal=optimal, timeout=timeout, planner=planner)
     checked = check_planner_plan(compiled, result) if result.solved else None
     if checked is not None and output is not None:
-        Path(output).write_text(checked.text(), encoding="utf-8")
+        try:
+            Path(output).write_text(checked.text(), encoding="utf-8")
+        except OSError as exc:
+            raise HelmError(
+                exc.strerror or "cannot write", SourceLocation(output), "check the -o path"
+            ) from None
     if as_json:
         emit_json(plan_json(domain, problem, result, checked, output))
     elif checked is not None and output is None:
