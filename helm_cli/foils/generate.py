@@ -102,13 +102,13 @@ class FoilGeneration:
 
 
 def _robot_actions(
-    compiled: CompiledTask, robot_plan: Plan | Sequence[GroundAction] | None
+    compiled: CompiledTask, robot_plan: Plan | Sequence[GroundAction] | None, name: str
 ) -> tuple[tuple[GroundAction, ...], str]:
     if robot_plan is None:
-        return (), ""
+        return (), name
     if isinstance(robot_plan, Plan):
-        return compile_plan(compiled, robot_plan), robot_plan.file
-    return tuple(robot_plan), "given plan"
+        return compile_plan(compiled, robot_plan), name or robot_plan.file
+    return tuple(robot_plan), name or "given plan"
 
 
 def generate_foils(
@@ -121,13 +121,16 @@ def generate_foils(
     generator: str = "perturb",
     *,
     node_label: str = "",
+    robot_name: str = "",
     planner: PlannerOptions | None = None,
     max_candidates: int | None = None,
 ) -> FoilGeneration:
     """Up to ``n`` distinct foils for the model ``node`` (a Λ bitmask), reproducibly from ``seed``.
 
     ``robot_plan`` (a read :class:`Plan` or compiled actions) is what ``perturb`` and ``mixed``
-    perturb; it must be valid in the robot's model. ``max_candidates`` caps how many candidates
+    perturb; it must be valid in the robot's model; ``robot_name`` is how the headers name it
+    (default: the plan's file). ``node_label`` names the node (default: its set of predicates).
+    ``max_candidates`` caps how many candidates
     are drawn (the generators bound themselves too: ``perturb`` at 25 per wanted foil).
     """
     started = time.monotonic()
@@ -138,7 +141,7 @@ def generate_foils(
         )
     if n < 1:
         raise OptionError(f"the number of foils must be at least 1, got {n}", None, "e.g. -n 4")
-    robot, robot_name = _robot_actions(compiled, robot_plan)
+    robot, robot_name = _robot_actions(compiled, robot_plan, robot_name)
     if generator in NEEDS_ROBOT_PLAN:
         if not robot:
             raise OptionError(
