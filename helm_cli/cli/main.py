@@ -9,7 +9,9 @@ from helm_cli.cli.abstract import abstract_command
 from helm_cli.cli.batch import batch_command
 from helm_cli.cli.demo import demo_command
 from helm_cli.cli.explain import explain_command
+from helm_cli.cli.foils import foils_command
 from helm_cli.cli.lattice import lattice_command
+from helm_cli.cli.plan import plan_command
 from helm_cli.cli.validate import validate_command
 
 
@@ -26,6 +28,8 @@ for command in (
     explain_command,
     batch_command,
     demo_command,
+    plan_command,
+    foils_command,
 ):
     cli.add_command(command)
 
