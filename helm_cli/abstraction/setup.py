@@ -8,9 +8,8 @@ from dataclasses import dataclass
 from helm_cli.abstraction.consistency import Foil
 from helm_cli.abstraction.lattice import Lattice, complete_lattice, read_lattice
 from helm_cli.abstraction.predicates import choose_abstractable
-from helm_cli.compiling.compiled import CompiledTask, compile_plan
+from helm_cli.compiling.compiled import CompiledTask, compile_plan_file
 from helm_cli.errors import OptionError
-from helm_cli.loading.plans import read_plan
 
 
 @dataclass(frozen=True)
@@ -48,4 +47,4 @@ def build_lattice(compiled: CompiledTask, choice: LatticeChoice) -> Lattice:
 
 def load_foils(compiled: CompiledTask, paths: Sequence[str]) -> tuple[Foil, ...]:
     """Read and compile every foil before any check, so all atoms are interned up front."""
-    return tuple(Foil(path, compile_plan(compiled, read_plan(path))) for path in paths)
+    return tuple(Foil(path, compile_plan_file(compiled, path)[0]) for path in paths)

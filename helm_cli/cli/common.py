@@ -3,18 +3,19 @@
 from __future__ import annotations
 
 import functools
-import json
+import os
 import sys
-import traceback
 from collections.abc import Callable
 from enum import IntEnum
-from typing import Any, ParamSpec, TypeVar
+from typing import TYPE_CHECKING, Any, ParamSpec, TypeVar
 
 import click
-from rich.console import Console
 
 from helm_cli.errors import HelmError
 from helm_cli.semantics.validation import Semantics
+
+if TYPE_CHECKING:
+    from rich.console import Console
 
 P = ParamSpec("P")
 R = TypeVar("R")
@@ -32,6 +33,8 @@ PIPE_WIDTH = 160  # rich assumes 80 columns off a terminal; tables need more to 
 
 
 def stdout() -> Console:
+    from rich.console import Console
+
     console = Console(highlight=False, soft_wrap=True)
     if not console.is_terminal:
         console.width = PIPE_WIDTH
@@ -39,7 +42,28 @@ def stdout() -> Console:
 
 
 def stderr() -> Console:
+    from rich.console import Console
+
     return Console(stderr=True, highlight=False, soft_wrap=True)
+
+
+# what makes rich treat a pipe as a terminal (rich 13 to 15): with any of these set, or a real
+# terminal, output goes through rich; otherwise it is plain text, written without importing rich
+_RICH_TERMINAL_ENV = ("FORCE_COLOR", "TTY_COMPATIBLE", "TTY_INTERACTIVE", "JUPYTER_COLUMNS")
+
+
+def plain_stdout() -> bool:
+    """Whether stdout gets plain text: not a terminal, and nothing tells rich to treat it as one.
+
+    Rich prints styled text to such a stream as the bare characters (no wrapping: soft_wrap), so
+    commands can write the text themselves and skip importing and rendering rich.
+    """
+    if any(os.environ.get(name) for name in _RICH_TERMINAL_ENV):
+        return False
+    try:
+        return not sys.stdout.isatty()
+    except (AttributeError, ValueError):
+        return False
 
 
 def report_error(error: HelmError) -> None:
@@ -62,6 +86,8 @@ def handle_errors(command: Callable[P, int]) -> Callable[P, None]:
         except (click.exceptions.Exit, click.ClickException, KeyboardInterrupt):
             raise
         except Exception:
+            import traceback
+
             click.echo(
                 "internal error: helm-cli hit a bug; please report it with this traceback:",
                 err=True,
@@ -74,6 +100,8 @@ def handle_errors(command: Callable[P, int]) -> Callable[P, None]:
 
 
 def emit_json(document: dict[str, Any]) -> None:
+    import json
+
     click.echo(json.dumps(document, indent=2, sort_keys=False))
 
 

@@ -1,31 +1,95 @@
-"""The `helm-cli` command group."""
+"""The `helm-cli` command group, which imports a command's module only when that command runs.
+
+helm-cli is started once per problem from shells, batch scripts and CI, so start-up is what users
+feel: importing every command (and with them rich, python-sat, the search modules...) to print
+``--version`` or run ``validate`` used to cost more than the work itself. This follows click's
+documented lazy-loading pattern ("Lazily Loading Subcommands"): the group knows each command by
+name and imports it on first use.
+
+To add a command, add one line to :data:`COMMANDS`::
+
+    "name": Entry("helm_cli.cli.module:attribute", "The first paragraph of its docstring."),
+
+The short help is the first paragraph of the command's docstring, copied so that ``--help`` can
+list every command without importing them (tests/test_startup.py checks the copy matches).
+"""
 
 from __future__ import annotations
+
+import importlib
+from gettext import gettext as _
+from typing import NamedTuple
 
 import click
 
 from helm_cli import __version__
-from helm_cli.cli.abstract import abstract_command
-from helm_cli.cli.batch import batch_command
-from helm_cli.cli.explain import explain_command
-from helm_cli.cli.lattice import lattice_command
-from helm_cli.cli.validate import validate_command
 
 
-@click.group(context_settings={"help_option_names": ["-h", "--help"]})
+class Entry(NamedTuple):
+    target: str  # "module:attribute" of the click command
+    help: str  # the first paragraph of the command's docstring (what `helm-cli --help` shows)
+
+
+COMMANDS: dict[str, Entry] = {
+    "validate": Entry(
+        "helm_cli.cli.validate:validate_command",
+        "Validate plans: exit 0 when all are valid, 1 when some are not, 2 on bad input.",
+    ),
+    "lattice": Entry(
+        "helm_cli.cli.lattice:lattice_command",
+        "Show ℙ, the lattice of user models, and which nodes could have proposed the foils.",
+    ),
+    "abstract": Entry(
+        "helm_cli.cli.abstract:abstract_command",
+        "Write the abstract domain and problem of one lattice node as PDDL.",
+    ),
+    "explain": Entry(
+        "helm_cli.cli.explain:explain_command",
+        "Find the cheapest predicates to reveal so that every foil visibly fails.",
+    ),
+    "batch": Entry(
+        "helm_cli.cli.batch:batch_command",
+        "Run explain requests from a JSON-lines manifest; exit 0 if every line explained, else 1.",
+    ),
+}
+
+
+def load_command(name: str) -> click.Command:
+    module_name, attribute = COMMANDS[name].target.split(":")
+    command = getattr(importlib.import_module(module_name), attribute)
+    if not isinstance(command, click.Command):
+        raise TypeError(f"{COMMANDS[name].target} is not a click command")
+    return command
+
+
+class LazyGroup(click.Group):
+    """A group whose commands come from :data:`COMMANDS`, imported when first asked for."""
+
+    def list_commands(self, ctx: click.Context) -> list[str]:
+        return sorted({*super().list_commands(ctx), *COMMANDS})
+
+    def get_command(self, ctx: click.Context, cmd_name: str) -> click.Command | None:
+        if cmd_name not in self.commands and cmd_name in COMMANDS:
+            self.add_command(load_command(cmd_name), cmd_name)
+        return super().get_command(ctx, cmd_name)
+
+    def format_commands(self, ctx: click.Context, formatter: click.HelpFormatter) -> None:
+        """The command list of ``--help`` from the registry's short help, importing nothing."""
+        rows: list[tuple[str, click.Command]] = []
+        for name in self.list_commands(ctx):
+            command = self.commands.get(name) or click.Command(name, help=COMMANDS[name].help)
+            if not command.hidden:
+                rows.append((name, command))
+        if rows:
+            limit = formatter.width - 6 - max(len(name) for name, _ in rows)
+            with formatter.section(_("Commands")):
+                formatter.write_dl([(n, c.get_short_help_str(limit)) for n, c in rows])
+
+
+@click.group(cls=LazyGroup, context_settings={"help_option_names": ["-h", "--help"]})
 @click.version_option(__version__, prog_name="helm-cli")
 def cli() -> None:
     """Explain AI plans to users who know the task at a coarser level of detail (HELM)."""
-
-
-for command in (
-    validate_command,
-    lattice_command,
-    abstract_command,
-    explain_command,
-    batch_command,
-):
-    cli.add_command(command)
 
 
 def main() -> None:

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import sys
+
 import click
 
 from helm_cli.cli.common import (
@@ -10,13 +12,13 @@ from helm_cli.cli.common import (
     handle_errors,
     input_file,
     json_option,
+    plain_stdout,
     semantics_option,
     stdout,
 )
-from helm_cli.compiling.compiled import CompiledTask, compile_plan
+from helm_cli.compiling.compiled import CompiledTask, compile_plan_file
 from helm_cli.loading.load import load_task
-from helm_cli.loading.plans import read_plan
-from helm_cli.render.validation import validation_text, validations_json
+from helm_cli.render.validation import validation_plain, validation_text, validations_json
 from helm_cli.semantics.validation import Semantics, validate
 
 
@@ -35,11 +37,12 @@ def validate_command(
     mode = Semantics(semantics)
     results = []
     for path in plans:
-        plan = read_plan(path)
-        actions = compile_plan(compiled, plan)
-        results.append(validate(compiled, actions, mode, path, plan.declared_cost))
+        actions, declared_cost = compile_plan_file(compiled, path)
+        results.append(validate(compiled, actions, mode, path, declared_cost))
     if as_json:
         emit_json(validations_json(results))
+    elif plain_stdout():  # the common case in scripts and CI: no rich import, no rendering
+        sys.stdout.write("".join(validation_plain(r) for r in results))
     else:
         console = stdout()
         for result in results:

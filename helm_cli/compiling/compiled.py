@@ -13,7 +13,8 @@ from collections.abc import Callable, Iterable, Iterator, Sequence
 from dataclasses import dataclass
 
 from helm_cli.errors import PDDLSemanticError, SourceLocation
-from helm_cli.loading.plans import Plan, check_plan
+from helm_cli.loading.load import read_text
+from helm_cli.loading.plans import Plan, PlanStep, check_plan, check_step, parse_line
 from helm_cli.loading.task import ActionSchema, GroundAtom, Task, atom_text
 
 
@@ -66,6 +67,8 @@ class CompiledTask:
         self.atom_index: dict[GroundAtom, int] = {}
         self._predicate_atoms = [0] * len(self.predicates)
         self._actions: dict[tuple[str, tuple[str, ...]], GroundAction] = {}
+        # plan-file line -> its checked, compiled step (None: blank or comment) and declared cost
+        self._lines: dict[str, tuple[GroundAction | None, float | None]] = {}
         self.version = 0  # bumps whenever an atom is interned: caches of atom masks key on it
         # goal atoms first, then the initial state sorted: bit positions (and so the order of
         # every listed atom) must not depend on PYTHONHASHSEED
@@ -203,3 +206,47 @@ def compile_plan(compiled: CompiledTask, plan: Plan) -> tuple[GroundAction, ...]
     """Check ``plan`` against the task and compile its steps (each distinct action once)."""
     check_plan(compiled.task, plan)
     return tuple(compiled.ground(step.name, step.args) for step in plan.steps)
+
+
+def compile_plan_text(
+    compiled: CompiledTask, text: str, file: str
+) -> tuple[tuple[GroundAction, ...], float | None]:
+    """:func:`compile_plan` of a plan file's text, and its declared cost, memoised per line.
+
+    Plans of one task share most of their lines (copies, foils that drop or swap steps), and a
+    line's step, once checked against the task, is the same ground action wherever it occurs:
+    only new lines are parsed, checked and compiled. Errors are those of
+    :func:`parse_plan_text` then :func:`check_plan`: every line's format first, then each new
+    step in order (a line already seen was valid there and is valid here).
+    """
+    memo = compiled._lines
+    actions: list[GroundAction | None] = []
+    new: list[tuple[int, str, PlanStep, float | None]] = []
+    declared: float | None = None
+    for number, raw in enumerate(text.splitlines(), start=1):
+        hit = memo.get(raw)
+        if hit is None:
+            step, cost = parse_line(raw, number, file)
+            if step is None:
+                memo[raw] = (None, cost)
+            else:
+                new.append((len(actions), raw, step, cost))
+                actions.append(None)
+        else:
+            action, cost = hit
+            if action is not None:
+                actions.append(action)
+        if cost is not None:
+            declared = cost
+    for position, raw, step, cost in new:
+        check_step(compiled.task, file, step, position + 1)
+        action = actions[position] = compiled.ground(step.name, step.args)
+        memo[raw] = (action, cost)
+    return tuple(a for a in actions if a is not None), declared
+
+
+def compile_plan_file(
+    compiled: CompiledTask, path: str
+) -> tuple[tuple[GroundAction, ...], float | None]:
+    """Read, check and compile the plan in ``path``: its ground actions and declared cost."""
+    return compile_plan_text(compiled, read_text(path), path)

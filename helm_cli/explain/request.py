@@ -13,12 +13,11 @@ from helm_cli.abstraction.consistency import (
 )
 from helm_cli.abstraction.lattice import Lattice
 from helm_cli.abstraction.setup import LatticeChoice, build_lattice, load_foils
-from helm_cli.compiling.compiled import CompiledTask, compile_plan
+from helm_cli.compiling.compiled import CompiledTask, compile_plan_file
 from helm_cli.costs import COST_MODELS, read_cost_file
 from helm_cli.errors import OptionError, SourceLocation
 from helm_cli.explain.assembly import ExplainedSet, assemble
 from helm_cli.loading.load import load_task
-from helm_cli.loading.plans import read_plan
 from helm_cli.search.astar import HEURISTICS
 from helm_cli.search.problem import ExplanationProblem, SearchResult
 from helm_cli.search.registry import METHODS
@@ -139,10 +138,8 @@ def _robot_plan(
 ) -> ValidationResult | None:
     if request.plan is None:
         return None
-    plan = read_plan(request.plan)
-    result = validate(
-        compiled, compile_plan(compiled, plan), semantics, request.plan, plan.declared_cost
-    )
+    actions, declared_cost = compile_plan_file(compiled, request.plan)
+    result = validate(compiled, actions, semantics, request.plan, declared_cost)
     if not result.valid:
         raise InvalidRobotPlan(
             f"the robot's plan is invalid: {result.reason()}",

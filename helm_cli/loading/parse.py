@@ -16,6 +16,7 @@ from typing import Any
 
 from helm_cli.errors import PDDLSemanticError, PDDLSyntaxError, SourceLocation
 from helm_cli.loading import sexpr
+from helm_cli.loading.grammar_cache import build_lark
 
 _QUOTED = re.compile(r"'([^'\s]+)'")
 _REQUIREMENT = re.compile(r"(:[a-z][a-z-]*)")
@@ -28,10 +29,10 @@ _MAX_EXPECTED = 6
 def _parse(parser: Any, text: str, file: str) -> Any:
     saved = getattr(sys, "tracebacklimit", None)
     try:
-        return parser(text)
+        return parser.parse(text)
     except Exception as exc:  # the pddl library raises lark, pddl and plain errors alike
         # a failed parse can leave the transformer's state half-set: never reuse that parser
-        _PARSERS.pop(type(parser), None)
+        _PARSERS.pop(parser.options.start[0], None)
         raise _translate(exc, text, file, parser) from None
     finally:
         if saved is None:
@@ -150,9 +151,8 @@ def _balance_note(balance: int) -> str:
 
 def _terminal_texts(parser: Any) -> dict[str, str]:
     """Terminal name → how to print it, from the `pddl` parser's Lark grammar."""
-    lark = getattr(parser, "_parser", None)
     texts: dict[str, str] = {}
-    for terminal in getattr(lark, "terminals", ()) or ():
+    for terminal in getattr(parser, "terminals", ()) or ():
         pattern = getattr(terminal, "pattern", None)
         if pattern is not None and getattr(pattern, "type", None) == "str":
             texts[str(terminal.name)] = f"'{pattern.value}'"
@@ -204,11 +204,12 @@ def parse_problem_text(text: str, file: str) -> Any:
     return _parse(_parser(ProblemParser), text, file)
 
 
-_PARSERS: dict[type, Any] = {}
+_PARSERS: dict[str, Any] = {}  # start symbol -> lark parser with the `pddl` transformer
 
 
-def _parser(kind: type) -> Any:
-    """One parser per kind: building one compiles the lark grammar (0.1 to 0.3 s each time)."""
-    if kind not in _PARSERS:
-        _PARSERS[kind] = kind()
-    return _PARSERS[kind]
+def _parser(kind: Any) -> Any:
+    """The lark parser a `pddl` parser class would build, with its transformer, once per process
+    and from the grammar cache (``grammar_cache.py``) when it can be."""
+    if kind.start_symbol not in _PARSERS:
+        _PARSERS[kind.start_symbol] = build_lark(kind.start_symbol, kind.transformer_cls())
+    return _PARSERS[kind.start_symbol]

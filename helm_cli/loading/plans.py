@@ -49,35 +49,46 @@ def parse_plan_text(text: str, file: str) -> Plan:
     steps: list[PlanStep] = []
     declared: float | None = None
     for number, raw in enumerate(text.splitlines(), start=1):
-        code, _, comment = raw.partition(";")
-        if comment:
-            match = _COST.match(";" + comment)
-            if match:
-                with contextlib.suppress(ValueError):
-                    declared = float(match.group(1))
-        if not code.strip():
-            continue
-        match = _STEP.match(code)
-        if match is None:
-            column = len(code) - len(code.lstrip()) + 1
-            raise PlanFormatError(
-                f"expected a plan step '(action arg ...)', found {code.strip()!r}",
-                SourceLocation(file, number, column),
-                "one ground action per line in parentheses; ';' starts a comment",
-            )
-        column = code.index("(") + 1
-        body_start = match.start("body")
-        found = list(_WORD.finditer(match.group("body")))
-        words = [w.group().lower() for w in found]
-        if not words:
-            raise PlanFormatError(
-                "empty plan step '()'",
-                SourceLocation(file, number, column),
-                "name an action and its arguments, e.g. (move r1 a b), or delete the line",
-            )
-        columns = tuple(body_start + w.start() + 1 for w in found)
-        steps.append(PlanStep(words[0], tuple(words[1:]), number, column, columns))
+        step, cost = parse_line(raw, number, file)
+        if cost is not None:
+            declared = cost
+        if step is not None:
+            steps.append(step)
     return Plan(file, tuple(steps), declared)
+
+
+def parse_line(raw: str, number: int, file: str) -> tuple[PlanStep | None, float | None]:
+    """One line of a plan file: its step (None for a blank or comment line) and the cost its
+    comment declares (None when it declares none)."""
+    declared: float | None = None
+    code, _, comment = raw.partition(";")
+    if comment:
+        match = _COST.match(";" + comment)
+        if match:
+            with contextlib.suppress(ValueError):
+                declared = float(match.group(1))
+    if not code.strip():
+        return None, declared
+    match = _STEP.match(code)
+    if match is None:
+        column = len(code) - len(code.lstrip()) + 1
+        raise PlanFormatError(
+            f"expected a plan step '(action arg ...)', found {code.strip()!r}",
+            SourceLocation(file, number, column),
+            "one ground action per line in parentheses; ';' starts a comment",
+        )
+    column = code.index("(") + 1
+    body_start = match.start("body")
+    found = list(_WORD.finditer(match.group("body")))
+    words = [w.group().lower() for w in found]
+    if not words:
+        raise PlanFormatError(
+            "empty plan step '()'",
+            SourceLocation(file, number, column),
+            "name an action and its arguments, e.g. (move r1 a b), or delete the line",
+        )
+    columns = tuple(body_start + w.start() + 1 for w in found)
+    return PlanStep(words[0], tuple(words[1:]), number, column, columns), declared
 
 
 def read_plan(path: str | Path) -> Plan:
@@ -87,47 +98,51 @@ def read_plan(path: str | Path) -> Plan:
 def check_plan(task: Task, plan: Plan) -> None:
     """Every step names an action of the domain with the right number of well-typed objects,
     and the problem gives a value for the step's action cost when that is a function."""
+    for index, step in enumerate(plan.steps, start=1):
+        check_step(task, plan.file, step, index)
+
+
+def check_step(task: Task, file: str, step: PlanStep, index: int) -> None:
+    """:func:`check_plan` for step ``index`` (1-based) of the plan in ``file``."""
     domain = task.domain
     types = task.object_types
-    for index, step in enumerate(plan.steps, start=1):
-        where = SourceLocation(plan.file, step.line, step.column)
-        schema = domain.actions.get(step.name)
-        if schema is None:
+    where = SourceLocation(file, step.line, step.column)
+    schema = domain.actions.get(step.name)
+    if schema is None:
+        raise PlanFormatError(
+            f"step {index}: unknown action '{step.name}'",
+            _word(file, step, 0),
+            f"the domain '{domain.name}' has: {', '.join(domain.actions)}",
+        )
+    if len(step.args) != schema.arity:
+        raise PlanFormatError(
+            f"step {index}: '{step.name}' takes {schema.arity} argument(s), {len(step.args)} given",
+            where,
+            f"the action is {_action_signature(schema)}",
+        )
+    for position, (arg, param) in enumerate(zip(step.args, schema.params, strict=True), 1):
+        actual = types.get(arg)
+        if actual is None:
             raise PlanFormatError(
-                f"step {index}: unknown action '{step.name}'",
-                _word(plan, step, 0),
-                f"the domain '{domain.name}' has: {', '.join(domain.actions)}",
+                f"step {index}: unknown object '{arg}'",
+                _word(file, step, position),
+                "objects come from the problem's :objects and the domain's :constants",
             )
-        if len(step.args) != schema.arity:
+        if not any(domain.is_subtype(actual, t) for t in param.types):
             raise PlanFormatError(
-                f"step {index}: '{step.name}' takes {schema.arity} argument(s), "
-                f"{len(step.args)} given",
-                where,
-                f"the action is {_action_signature(schema)}",
+                f"step {index}: argument {position} of '{step.name}' ({param.name}) must be "
+                f"{' or '.join(param.types)}, but '{arg}' is {actual}",
+                _word(file, step, position),
+                f"check the order of the arguments: {_action_signature(schema)}",
             )
-        for position, (arg, param) in enumerate(zip(step.args, schema.params, strict=True), 1):
-            actual = types.get(arg)
-            if actual is None:
-                raise PlanFormatError(
-                    f"step {index}: unknown object '{arg}'",
-                    _word(plan, step, position),
-                    "objects come from the problem's :objects and the domain's :constants",
-                )
-            if not any(domain.is_subtype(actual, t) for t in param.types):
-                raise PlanFormatError(
-                    f"step {index}: argument {position} of '{step.name}' ({param.name}) must be "
-                    f"{' or '.join(param.types)}, but '{arg}' is {actual}",
-                    _word(plan, step, position),
-                    f"check the order of the arguments: {_action_signature(schema)}",
-                )
-        _check_cost_value(task, schema, step, index, where)
+    _check_cost_value(task, schema, step, index, where)
 
 
-def _word(plan: Plan, step: PlanStep, index: int) -> SourceLocation:
+def _word(file: str, step: PlanStep, index: int) -> SourceLocation:
     """Where word ``index`` of the step (0: the action name) starts, else the step's ``(``."""
     if index < len(step.word_columns):
-        return SourceLocation(plan.file, step.line, step.word_columns[index])
-    return SourceLocation(plan.file, step.line, step.column)
+        return SourceLocation(file, step.line, step.word_columns[index])
+    return SourceLocation(file, step.line, step.column)
 
 
 def _action_signature(schema: ActionSchema) -> str:

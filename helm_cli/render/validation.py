@@ -3,12 +3,13 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from rich.text import Text
-
-from helm_cli.render import number
+from helm_cli.render import Segments, number, plain, styled
 from helm_cli.semantics.validation import StepFailure, ValidationResult
+
+if TYPE_CHECKING:
+    from rich.text import Text
 
 
 def _failure_json(failure: StepFailure | None) -> dict[str, Any] | None:
@@ -40,28 +41,41 @@ def validations_json(results: Sequence[ValidationResult]) -> dict[str, Any]:
     }
 
 
-def validation_text(result: ValidationResult) -> Text:
-    text = Text()
-    text.append(f"{result.plan}: ")
+def validation_segments(result: ValidationResult) -> Segments:
+    """The text report as (text, style) pieces: rich renders them on a terminal, and the plain
+    path joins them (rich prints exactly the characters to a pipe)."""
+    out: Segments = [(f"{result.plan}: ", "")]
     if result.valid:
-        text.append("valid", style="bold green")
+        out.append(("valid", "bold green"))
     else:
-        text.append("INVALID", style="bold red")
-    text.append(
-        f" under {result.semantics.value} semantics ({result.length} steps, "
-        f"cost {number(result.cost)})"
+        out.append(("INVALID", "bold red"))
+    out.append(
+        (
+            f" under {result.semantics.value} semantics ({result.length} steps, "
+            f"cost {number(result.cost)})",
+            "",
+        )
     )
     if result.declared_cost is not None and number(result.declared_cost) != number(result.cost):
-        text.append(f" [plan file claims cost {number(result.declared_cost)}]", style="yellow")
-    text.append("\n")
+        out.append((f" [plan file claims cost {number(result.declared_cost)}]", "yellow"))
+    out.append(("\n", ""))
     if result.semantics.value == "strict" and result.first_failure is not None:
         f = result.first_failure
-        text.append(f"  step {f.step} {f.action} fails: unmet precondition ", style="red")
-        text.append(" ".join(f.unmet) + "\n")
+        out.append((f"  step {f.step} {f.action} fails: unmet precondition ", "red"))
+        out.append((" ".join(f.unmet) + "\n", ""))
     for f in result.noop_steps:
-        text.append(f"  step {f.step} {f.action} is a no-op: unmet precondition ", style="yellow")
-        text.append(" ".join(f.unmet) + "\n")
+        out.append((f"  step {f.step} {f.action} is a no-op: unmet precondition ", "yellow"))
+        out.append((" ".join(f.unmet) + "\n", ""))
     for goal in result.unmet_goals:
-        text.append("  goal not reached: ", style="red")
-        text.append(goal + "\n")
-    return text
+        out.append(("  goal not reached: ", "red"))
+        out.append((goal + "\n", ""))
+    return out
+
+
+def validation_text(result: ValidationResult) -> Text:
+    return styled(validation_segments(result))
+
+
+def validation_plain(result: ValidationResult) -> str:
+    """What ``console.print(validation_text(result), end="")`` writes to a pipe."""
+    return plain(validation_segments(result))
