@@ -10,7 +10,6 @@ costs; predicates it does not name keep their ``updates`` cost.
 from __future__ import annotations
 
 import math
-import tomllib
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from enum import Enum
@@ -113,6 +112,8 @@ def read_cost_file(path: str | Path, task: Task, predicates: Sequence[str]) -> d
                 "invalid YAML", location, "write 'predicate: cost' per line"
             ) from None
     else:
+        import tomllib  # only when a file is given
+
         try:
             data = tomllib.loads(text)
         except tomllib.TOMLDecodeError as exc:

@@ -9,7 +9,6 @@ always the bottom, whether or not the file names it.
 from __future__ import annotations
 
 import re
-import tomllib
 from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
@@ -106,6 +105,8 @@ def read_lattice(path: str | Path, domain: Domain, compiled: CompiledTask) -> La
     """Read ``[levels.NAME] unknown = [...]`` tables; check them; derive ℙ and the warnings."""
     file = str(path)
     text = read_text(path)
+    import tomllib  # only when a file is given
+
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:

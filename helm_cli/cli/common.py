@@ -58,10 +58,15 @@ def plain_stdout() -> bool:
     Rich prints styled text to such a stream as the bare characters (no wrapping: soft_wrap), so
     commands can write the text themselves and skip importing and rendering rich.
     """
+    return plain_stream(sys.stdout)
+
+
+def plain_stream(stream: Any) -> bool:
+    """:func:`plain_stdout` for any stream (stderr: whether rich would show a spinner there)."""
     if any(os.environ.get(name) for name in _RICH_TERMINAL_ENV):
         return False
     try:
-        return not sys.stdout.isatty()
+        return not stream.isatty()
     except (AttributeError, ValueError):
         return False
 

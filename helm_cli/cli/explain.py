@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import signal
+import sys
 import threading
 from types import FrameType
 
@@ -17,16 +18,36 @@ from helm_cli.cli.common import (
     input_file,
     json_option,
     lattice_options,
+    plain_stdout,
+    plain_stream,
     semantics_option,
     stderr,
     stdout,
 )
 from helm_cli.costs import COST_MODELS
 from helm_cli.explain.request import ExplainReport, ExplainRequest, run_explain
-from helm_cli.render.explain import explain_json, explain_markdown, explain_text
+from helm_cli.render.explain import explain_json, explain_markdown, explain_plain, explain_text
 from helm_cli.search.astar import HEURISTICS
 from helm_cli.search.problem import ExplanationProblem, SearchStatus
 from helm_cli.search.registry import DEFAULT_METHOD, METHODS
+
+
+class _Spinner:
+    """rich's transient status on stderr, started after a second of work (terminals only)."""
+
+    def __init__(self, method: str) -> None:
+        console = stderr()
+        self.status = console.status(
+            f"searching for explanations ({method}); Ctrl-C returns the best so far"
+        )
+        self.timer = threading.Timer(1.0, self.status.start)
+        self.timer.daemon = True
+        if console.is_terminal:
+            self.timer.start()
+
+    def stop(self) -> None:
+        self.timer.cancel()
+        self.status.stop()
 
 
 def exit_code(report: ExplainReport) -> ExitCode:
@@ -131,25 +152,21 @@ def explain_command(
         holder[0].request_stop()
 
     previous = signal.signal(signal.SIGINT, on_interrupt)
-    console = stderr()
-    status = console.status(
-        f"searching for explanations ({method}); Ctrl-C returns the best so far"
-    )
-    # the spinner appears only on a terminal, and only once the work has taken a second
-    timer = threading.Timer(1.0, status.start)
-    timer.daemon = True
-    if console.is_terminal and not as_json:
-        timer.start()
+    # the spinner appears only on a terminal, and only once the work has taken a second; off a
+    # terminal rich would show nothing, so it is not even imported
+    spinner = None if as_json or plain_stream(sys.stderr) else _Spinner(method)
     try:
         report = run_explain(request, holder.append)
     finally:
-        timer.cancel()
-        status.stop()
+        if spinner is not None:
+            spinner.stop()
         signal.signal(signal.SIGINT, previous)
     if as_json:
         emit_json(explain_json(report))
     elif markdown:
         click.echo(explain_markdown(report), nl=False)
+    elif plain_stdout():
+        sys.stdout.write(explain_plain(report))
     else:
         stdout().print(explain_text(report))
     return exit_code(report)

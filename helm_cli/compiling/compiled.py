@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterable, Iterator, Sequence
 from dataclasses import dataclass
+from typing import cast
 
 from helm_cli.errors import PDDLSemanticError, SourceLocation
 from helm_cli.loading.load import read_text
@@ -220,11 +221,17 @@ def compile_plan_text(
     step in order (a line already seen was valid there and is valid here).
     """
     memo = compiled._lines
+    lines = text.splitlines()
+    hits = list(map(memo.get, lines))
+    if None not in hits:  # every line seen before: the usual case after the first plan
+        known = cast("list[tuple[GroundAction | None, float | None]]", hits)
+        costs = [cost for _, cost in known if cost is not None]
+        steps = tuple([action for action, _ in known if action is not None])
+        return steps, (costs[-1] if costs else None)
     actions: list[GroundAction | None] = []
     new: list[tuple[int, str, PlanStep, float | None]] = []
     declared: float | None = None
-    for number, raw in enumerate(text.splitlines(), start=1):
-        hit = memo.get(raw)
+    for number, (raw, hit) in enumerate(zip(lines, hits, strict=True), start=1):
         if hit is None:
             step, cost = parse_line(raw, number, file)
             if step is None:

@@ -3,17 +3,24 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from helm_cli.errors import HelmError, SourceLocation
-from helm_cli.loading import normalise, sexpr, structure
-from helm_cli.loading.build import DomainBuilder, Locator, build_problem
-from helm_cli.loading.parse import parse_domain_text, parse_problem_text
+from helm_cli.loading import task_cache
 from helm_cli.loading.task import Domain, Task
+
+if TYPE_CHECKING:
+    from helm_cli.loading.build import DomainBuilder, Locator
+    from helm_cli.loading.normalise import TextPass
+
+# The checking modules (and through them `pddl` and lark) are imported on first use: a task
+# from the task cache needs none of them.
 
 
 def read_text(path: str | Path) -> str:
     try:
-        return Path(path).read_text(encoding="utf-8")
+        with open(path, encoding="utf-8") as f:  # not Path.read_text: 2x the time per plan
+            return f.read()
     except FileNotFoundError:
         raise HelmError("no such file", SourceLocation(str(path)), "check the path") from None
     except UnicodeDecodeError as exc:
@@ -25,18 +32,31 @@ def read_text(path: str | Path) -> str:
 
 
 def _prepare(
-    path: str | Path, passes: tuple[normalise.TextPass, ...], kind: str
+    path: str | Path, passes: tuple[TextPass, ...], kind: str, raw: str | None = None
 ) -> tuple[str, Locator]:
+    from helm_cli.loading import sexpr, structure
+    from helm_cli.loading.build import Locator
+
     file = str(path)
-    text = normalise.run(read_text(path), passes)
+    text = normalise_text(read_text(path) if raw is None else raw, passes)
     define = structure.define_block(sexpr.read(text), file, kind)
     return text, Locator(file, define)
 
 
+def normalise_text(text: str, passes: tuple[TextPass, ...]) -> str:
+    from helm_cli.loading import normalise
+
+    return normalise.run(text, passes)
+
+
 def _load_domain(
-    path: str | Path, allow_nondeterministic: bool = False
+    path: str | Path, allow_nondeterministic: bool = False, raw: str | None = None
 ) -> tuple[Domain, DomainBuilder]:
-    text, locator = _prepare(path, normalise.DOMAIN_PASSES, "domain")
+    from helm_cli.loading import normalise, structure
+    from helm_cli.loading.build import DomainBuilder
+    from helm_cli.loading.parse import parse_domain_text
+
+    text, locator = _prepare(path, normalise.DOMAIN_PASSES, "domain", raw)
     structure.check_domain_structure(locator.file, locator.define, allow_nondeterministic)
     builder = DomainBuilder(parse_domain_text(text, locator.file), locator)
     return builder.build(), builder
@@ -54,8 +74,33 @@ def load_task(
     A FOND action's effects are all-or-nothing: only :class:`AbstractChecker` (which treats such
     an action as uncertain) decides plans in such a task; concrete validation would ignore it.
     """
-    domain, builder = _load_domain(domain_path, allow_nondeterministic)
-    text, locator = _prepare(problem_path, normalise.PROBLEM_PASSES, "problem")
+    try:
+        texts = read_text(domain_path), read_text(problem_path)
+        key = task_cache.key(
+            str(domain_path), texts[0], str(problem_path), texts[1], allow_nondeterministic
+        )
+    except (HelmError, OSError):  # report unreadable files in the usual order, uncached
+        return _load_task(domain_path, problem_path, allow_nondeterministic)
+    cached = task_cache.get(key)
+    if cached is not None:
+        return cached
+    task = _load_task(domain_path, problem_path, allow_nondeterministic, texts)
+    task_cache.put(key, task)
+    return task
+
+
+def _load_task(
+    domain_path: str | Path,
+    problem_path: str | Path,
+    allow_nondeterministic: bool,
+    texts: tuple[str, str] | tuple[None, None] = (None, None),
+) -> Task:
+    from helm_cli.loading import normalise, structure
+    from helm_cli.loading.build import build_problem
+    from helm_cli.loading.parse import parse_problem_text
+
+    domain, builder = _load_domain(domain_path, allow_nondeterministic, texts[0])
+    text, locator = _prepare(problem_path, normalise.PROBLEM_PASSES, "problem", texts[1])
     structure.check_problem_structure(locator.file, locator.define)
     ast = parse_problem_text(text, locator.file)
     return Task(domain, build_problem(ast, domain, locator, builder.relocated(locator)))

@@ -2,15 +2,15 @@
 
 from __future__ import annotations
 
-from typing import Any
-
-from rich.console import Group, RenderableType
-from rich.text import Text
+from typing import TYPE_CHECKING, Any
 
 from helm_cli.abstraction.consistency import FoilStatus
 from helm_cli.explain.request import ExplainReport
-from helm_cli.render import number
+from helm_cli.render import Segments, number, plain
 from helm_cli.render.validation import validation_json
+
+if TYPE_CHECKING:
+    from rich.console import RenderableType
 
 SCHEMA = "helm-cli/explain/1"
 
@@ -73,69 +73,84 @@ def explain_json(report: ExplainReport) -> dict[str, Any]:
     }
 
 
-def explain_text(report: ExplainReport) -> RenderableType:
-    parts: list[RenderableType] = []
+def explain_lines(report: ExplainReport) -> Segments:
+    """The text report, one (line, rich style) per line: rich renders them on a terminal, the
+    plain path joins them (rich prints exactly the characters to a pipe)."""
+    parts: Segments = []
     if report.plan is not None:
         parts.append(
-            Text(
+            (
                 f"robot plan {report.plan.plan}: valid ({report.plan.length} steps, "
-                f"cost {number(report.plan.cost)})"
+                f"cost {number(report.plan.cost)})",
+                "",
             )
         )
     for excluded in report.abstraction.foils:
         if excluded.status is not FoilStatus.CONSIDERED:
             parts.append(
-                Text(
+                (
                     f"excluded foil {excluded.foil}: {excluded.status.value}: {excluded.reason}",
-                    style="yellow",
+                    "yellow",
                 )
             )
     if not report.explanations:
         parts.append(
-            Text(
+            (
                 report.search.message
                 if report.search
                 else f"nothing to explain: {report.abstraction.note}",
-                style="bold",
+                "bold",
             )
         )
     for rank, e in enumerate(report.explanations, start=1):
         ex = e.explanation
         parts.append(
-            Text(
+            (
                 f"\nexplanation {rank}: reveal {', '.join(ex.predicates)} "
                 f"(cost {number(ex.cost)}, size {ex.size})",
-                style="bold",
+                "bold",
             )
         )
         for u in e.updates:
-            parts.append(Text(f"  {u.name}: {u.sentence()}"))
+            parts.append((f"  {u.name}: {u.sentence()}", ""))
         for f in e.failures:
             parts.append(
-                Text(
+                (
                     f"  {f.foil} now fails for {f.model}:",
-                    style="green" if f.verdict.value == "invalid" else "red",
+                    "green" if f.verdict.value == "invalid" else "red",
                 )
             )
             for step in f.blocked_steps:
-                parts.append(Text(f"    {step}"))
+                parts.append((f"    {step}", ""))
             for goal in f.unreachable_goals:
-                parts.append(Text(f"    goal {goal} cannot be reached"))
+                parts.append((f"    goal {goal} cannot be reached", ""))
             if not f.blocked_steps and not f.unreachable_goals:
-                parts.append(Text(f"    {f.reason}"))
+                parts.append((f"    {f.reason}", ""))
     models = "; ".join(
         f"{name} (unknown: {', '.join(unknown) or 'nothing'})" for name, unknown in report.models
     )
-    parts.append(Text(f"\nminimal abstraction set: {models or 'empty'}"))
+    parts.append((f"\nminimal abstraction set: {models or 'empty'}", ""))
     if report.search is not None:
         s = report.search
         proof = "optimal (proven)" if s.optimal else "not proven optimal"
         parts.append(
-            Text(f"method {s.method}: {proof}; {s.checks} foil checks; {report.seconds:.2f} s")
+            (f"method {s.method}: {proof}; {s.checks} foil checks; {report.seconds:.2f} s", "")
         )
         if s.message:
-            parts.append(Text(f"  {s.message}"))
-    return Group(*parts)
+            parts.append((f"  {s.message}", ""))
+    return parts
+
+
+def explain_text(report: ExplainReport) -> RenderableType:
+    from rich.console import Group
+    from rich.text import Text
+
+    return Group(*(Text(line, style=style) for line, style in explain_lines(report)))
+
+
+def explain_plain(report: ExplainReport) -> str:
+    """What ``console.print(explain_text(report))`` writes to a pipe."""
+    return "".join(plain([(line, "")]) + "\n" for line, _ in explain_lines(report))
 
 
 def explain_markdown(report: ExplainReport) -> str:

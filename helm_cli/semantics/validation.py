@@ -96,9 +96,14 @@ def validate(
 ) -> ValidationResult:
     state = compiled.init
     noops: list[StepFailure] = []
-    cost = sum(a.cost for a in actions)  # the plan as written, even where it fails
+    cost = sum([a.cost for a in actions])  # the plan as written, even where it fails
     for index, action in enumerate(actions, start=1):
-        if action.applicable(state):
+        # GroundAction.applicable, inlined: this loop is most of validating a plan
+        if (
+            action.equalities_hold
+            and state & action.pre_pos == action.pre_pos
+            and not state & action.pre_neg
+        ):
             state = (state & action.keep) | action.add
             continue
         noops.append(_failure(compiled, index, action, state))
