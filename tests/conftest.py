@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
@@ -31,3 +32,14 @@ def ipc() -> Path:
 
 def ipc_problem_path(root: Path, domain: str, problem: str) -> tuple[Path, Path]:
     return root / domain / "domain.pddl", root / domain / f"{problem}.pddl"
+
+
+@pytest.fixture(autouse=True, scope="session")
+def _private_caches(tmp_path_factory: pytest.TempPathFactory) -> Iterator[None]:
+    """Tests never touch the user's helm-cli caches, and load every task afresh (the task
+    cache is on only where it is the subject: tests/test_caches.py, tests/test_startup.py)."""
+    patch = pytest.MonkeyPatch()
+    patch.setenv("HELM_CLI_CACHE_DIR", str(tmp_path_factory.mktemp("helm-cli-cache")))
+    patch.setenv("HELM_CLI_TASK_CACHE", "0")
+    yield
+    patch.undo()
