@@ -242,8 +242,8 @@ def _variants(text: str) -> list[str]:
     for i in steps[:6]:
         out.append("\n".join(lines[:i] + lines[i + 1 :]))  # dropped
         out.append("\n".join(lines[: i + 1] + lines[i:]))  # duplicated
-        out.append("\n".join(lines[:i] + ["(no-such-action a b)"] + lines[i:]))
-        out.append("\n".join(lines[:i] + ["not a step"] + lines[i:]))
+        out.append("\n".join([*lines[:i], "(no-such-action a b)", *lines[i:]]))
+        out.append("\n".join([*lines[:i], "not a step", *lines[i:]]))
         out.append("\n".join([*lines[:i], "()", *lines[i:], "; cost = 3 (unit cost)"]))
     if len(steps) > 2:  # a check error early and a format error late: the format error wins
         early, late = steps[0], steps[-1]
