@@ -97,7 +97,16 @@ def test_plain_explain_does_not_import_rich(tmp_path: Path) -> None:
     args = ["explain", str(DOMAIN), str(PROBLEM), str(FOIL), "--lattice", str(LEVELS)]
     code, out, modules = modules_after(args, tmp_path)
     assert code == 0 and "explanation 1: reveal" in out
-    assert loaded(modules, ("rich", "unified_planning", "yaml")) == []
+    unused = ("helm_cli.search.astar", "helm_cli.search.blind", "helm_cli.search.greedy")
+    assert loaded(modules, ("rich", "unified_planning", "yaml", *unused)) == []
+    assert "helm_cli.search.ihs" in modules
+
+
+def test_registry_heuristic_names_are_astars() -> None:
+    from helm_cli.search.astar import HEURISTICS
+    from helm_cli.search.registry import HEURISTIC_NAMES
+
+    assert tuple(HEURISTICS) == HEURISTIC_NAMES
 
 
 def test_version_is_the_installed_distribution_version() -> None:

@@ -27,9 +27,8 @@ from helm_cli.cli.common import (
 from helm_cli.costs import COST_MODELS
 from helm_cli.explain.request import ExplainReport, ExplainRequest, run_explain
 from helm_cli.render.explain import explain_json, explain_markdown, explain_plain, explain_text
-from helm_cli.search.astar import HEURISTICS
 from helm_cli.search.problem import ExplanationProblem, SearchStatus
-from helm_cli.search.registry import DEFAULT_METHOD, METHODS
+from helm_cli.search.registry import DEFAULT_METHOD, HEURISTIC_NAMES, METHODS
 
 
 class _Spinner:
@@ -74,7 +73,7 @@ def exit_code(report: ExplainReport) -> ExitCode:
 )
 @click.option(
     "--heuristic",
-    type=click.Choice(list(HEURISTICS)),
+    type=click.Choice(list(HEURISTIC_NAMES)),
     default="hitting-set",
     show_default=True,
     help="For --method astar.",

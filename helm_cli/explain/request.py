@@ -18,9 +18,8 @@ from helm_cli.costs import COST_MODELS, read_cost_file
 from helm_cli.errors import OptionError, SourceLocation
 from helm_cli.explain.assembly import ExplainedSet, assemble
 from helm_cli.loading.load import load_task
-from helm_cli.search.astar import HEURISTICS
 from helm_cli.search.problem import ExplanationProblem, SearchResult
-from helm_cli.search.registry import METHODS
+from helm_cli.search.registry import HEURISTIC_NAMES, METHODS
 from helm_cli.semantics.abstract import AbstractChecker
 from helm_cli.semantics.validation import Semantics, ValidationResult, validate
 
@@ -74,11 +73,11 @@ def run_explain(
         raise OptionError(
             f"unknown semantics '{request.semantics}'", None, "choose one of: noop, strict"
         )
-    if request.heuristic and request.heuristic not in HEURISTICS:
+    if request.heuristic and request.heuristic not in HEURISTIC_NAMES:
         raise OptionError(
             f"unknown heuristic '{request.heuristic}'",
             None,
-            f"choose one of: {', '.join(HEURISTICS)}",
+            f"choose one of: {', '.join(HEURISTIC_NAMES)}",
         )
     if request.timeout is not None and not request.timeout >= 0:
         raise OptionError("--timeout must be a non-negative number of seconds", None, None)

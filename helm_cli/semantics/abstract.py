@@ -27,7 +27,6 @@ from dataclasses import dataclass
 from enum import Enum
 
 from helm_cli.compiling.compiled import CompiledTask, GroundAction
-from helm_cli.semantics.sat import encode_and_solve
 from helm_cli.semantics.validation import Semantics
 
 
@@ -232,6 +231,8 @@ class AbstractChecker:
             return ModelCheck(Verdict.VALID, "three-valued")
         if self._witness(steps, init, gp, gn):
             return ModelCheck(Verdict.VALID, "witness")
+        from helm_cli.semantics.sat import encode_and_solve  # most checks never get here
+
         answer = encode_and_solve(
             [
                 (s.action.equalities_hold, s.pre_pos, s.pre_neg, s.add, s.delete, s.uncertain)
