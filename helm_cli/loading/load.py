@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-from pathlib import Path
 from typing import TYPE_CHECKING
 
 from helm_cli.errors import HelmError, SourceLocation
@@ -10,6 +9,8 @@ from helm_cli.loading import task_cache
 from helm_cli.loading.task import Domain, Task
 
 if TYPE_CHECKING:
+    from pathlib import Path
+
     from helm_cli.loading.build import DomainBuilder, Locator
     from helm_cli.loading.normalise import TextPass
 

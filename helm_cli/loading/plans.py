@@ -8,13 +8,17 @@ Steps are checked against the task here, so that every error names the plan file
 from __future__ import annotations
 
 import contextlib
+import os
 import re
 from dataclasses import dataclass, field
-from pathlib import Path
+from typing import TYPE_CHECKING
 
 from helm_cli.errors import PDDLSemanticError, PlanFormatError, SourceLocation
 from helm_cli.loading.load import read_text
 from helm_cli.loading.task import ActionSchema, Task, atom_text
+
+if TYPE_CHECKING:
+    from pathlib import Path
 
 _COST = re.compile(r";\s*cost\s*=\s*([0-9.eE+-]+)")
 _WORD = re.compile(r"\S+")
@@ -42,7 +46,7 @@ class Plan:
 
     @property
     def name(self) -> str:
-        return Path(self.file).name
+        return os.path.basename(self.file)
 
 
 def parse_plan_text(text: str, file: str) -> Plan:
@@ -165,7 +169,7 @@ def _check_cost_value(
     if key not in task.problem.function_values:
         raise PDDLSemanticError(
             f"step {index}: the cost {atom_text(key)} of '{step.name}' has no value in "
-            f"{Path(task.problem.file).name}",
+            f"{os.path.basename(task.problem.file)}",
             where,
             f"add (= {atom_text(key)} N) to the problem's :init",
         )

@@ -23,26 +23,28 @@ import hashlib
 import os
 import pickle
 import sys
-from pathlib import Path
 
 from helm_cli.loading.task import Task
+
+# os.path rather than pathlib here: a cache hit is the whole of a fast `validate`, and pathlib
+# (with urllib.parse and ipaddress) would be its largest import after click
 
 FORMAT = 1
 MAX_ENTRIES = 256
 ENV_SWITCH = "HELM_CLI_TASK_CACHE"
 _MAGIC = b"helm-cli task cache\n"
-_SOURCES = Path(__file__).parent
+_SOURCES = os.path.dirname(os.path.abspath(__file__))
 
 
-def folder() -> Path | None:
+def folder() -> str | None:
     """Where tasks are cached, or None when the task cache is off."""
     if os.environ.get(ENV_SWITCH, "1").strip().lower() in {"0", "no", "off", "false"}:
         return None
     override = os.environ.get("HELM_CLI_CACHE_DIR")
     if override is not None:
-        return Path(override) if override else None
-    xdg = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
-    return Path(xdg) / "helm-cli"
+        return override or None
+    xdg = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    return os.path.join(xdg, "helm-cli")
 
 
 def _code_digest() -> bytes:
@@ -53,15 +55,17 @@ def _code_digest() -> bytes:
     from helm_cli import __version__
 
     digest = hashlib.sha256(f"{FORMAT} {sys.version} helm-cli {__version__}".encode())
-    files = sorted([*_SOURCES.glob("*.py"), _SOURCES.parent / "errors.py"])
+    files = sorted(os.path.join(_SOURCES, n) for n in os.listdir(_SOURCES) if n.endswith(".py"))
+    files.append(os.path.join(os.path.dirname(_SOURCES), "errors.py"))
     for package, version_file in (("pddl", "__version__.py"), ("lark", "__init__.py")):
         spec = PathFinder.find_spec(package)
         origin = spec.origin if spec is not None else None
         if origin is None:
             raise OSError(f"{package} is not installed")
-        files.append(Path(origin).parent / version_file)
+        files.append(os.path.join(os.path.dirname(origin), version_file))
     for path in files:
-        digest.update(str(path).encode() + b"\0" + path.read_bytes() + b"\0")
+        with open(path, "rb") as f:
+            digest.update(path.encode() + b"\0" + f.read() + b"\0")
     return digest.digest()
 
 
@@ -75,8 +79,8 @@ def key(
     return digest.hexdigest()
 
 
-def _path(where: Path, task_key: str) -> Path:
-    return where / f"task-{task_key[:40]}.pickle"
+def _path(where: str, task_key: str) -> str:
+    return os.path.join(where, f"task-{task_key[:40]}.pickle")
 
 
 def get(task_key: str) -> Task | None:
@@ -84,7 +88,7 @@ def get(task_key: str) -> Task | None:
     if where is None:
         return None
     try:
-        with _path(where, task_key).open("rb") as f:
+        with open(_path(where, task_key), "rb") as f:
             if f.readline() != _MAGIC or f.readline().rstrip(b"\n") != task_key.encode():
                 return None
             task = pickle.load(f)
@@ -101,10 +105,11 @@ def put(task_key: str, task: Task) -> None:
     if where is None:
         return
     target = _path(where, task_key)
-    temporary = target.with_name(f".{target.name}.{os.getpid()}.{os.urandom(6).hex()}.tmp")
+    name = os.path.basename(target)
+    temporary = os.path.join(where, f".{name}.{os.getpid()}.{os.urandom(6).hex()}.tmp")
     try:
-        where.mkdir(parents=True, exist_ok=True)
-        with temporary.open("wb") as f:
+        os.makedirs(where, exist_ok=True)
+        with open(temporary, "wb") as f:
             f.write(_MAGIC + task_key.encode() + b"\n")
             pickle.dump(task, f, protocol=pickle.HIGHEST_PROTOCOL)
         os.replace(temporary, target)
@@ -113,14 +118,18 @@ def put(task_key: str, task: Task) -> None:
         pass
     finally:
         with contextlib.suppress(OSError):
-            temporary.unlink()
+            os.unlink(temporary)
 
 
-def _prune(where: Path) -> None:
-    entries = list(where.glob("task-*.pickle"))
+def _prune(where: str) -> None:
+    entries = [
+        os.path.join(where, n)
+        for n in os.listdir(where)
+        if n.startswith("task-") and n.endswith(".pickle")
+    ]
     if len(entries) <= MAX_ENTRIES:
         return
-    by_age = sorted(entries, key=lambda p: p.stat().st_mtime)
+    by_age = sorted(entries, key=os.path.getmtime)
     for old in by_age[: len(entries) - MAX_ENTRIES]:
         with contextlib.suppress(OSError):
-            old.unlink()
+            os.unlink(old)
