@@ -1,7 +1,11 @@
 """The only place that calls the `pddl` parser: turns its exceptions into located HelmErrors.
 
-`pddl` 0.5 sets ``sys.tracebacklimit = 0`` while it parses and leaves it there when the parse
-fails, which would hide tracebacks of real bugs later in the same process; we restore it.
+The parser is the ``Lark`` object `pddl`'s ``DomainParser``/``ProblemParser`` would build, with
+their transformers, made once per process and read from the grammar cache
+(``grammar_cache.py``) instead of compiling the grammar each time. We call it directly rather
+than through `pddl`'s ``__call__``, which sets ``sys.tracebacklimit = 0`` and leaves it there when
+the parse fails (hiding tracebacks of real bugs later in the process); the limit is restored
+here all the same.
 
 Lark reports where parsing stopped and which terminals it wanted; we name the whole offending
 symbol, say what was expected in PDDL words, and add what the positioned reader knows about
