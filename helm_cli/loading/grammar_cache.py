@@ -3,14 +3,16 @@
 `pddl` 0.5 compiles its LALR grammar (``Lark(grammar.lark, parser="lalr")``) each time a
 ``DomainParser`` or ``ProblemParser`` is made: 0.1 to 0.3 s, more than loading a task. Lark can
 cache the analysed grammar (``Lark(..., cache=PATH)``, lark's documented option), but writes the
-file in place (a concurrent reader may see half of it) and keys it on lark's version only. So we
-make the same ``Lark`` that ``pddl.parser.base.BaseParser`` makes, with lark's cache pointed at a
-file that we manage:
+file in place (a concurrent reader may see half of it), and its key (a digest of the grammar,
+the options, the cache path among them, and lark's and Python's versions) does not cover
+`pddl`. So we make the same ``Lark`` that ``pddl.parser.base.BaseParser`` makes, with lark's
+cache pointed at a file that we manage:
 
 - the file's name carries a digest of everything the parser depends on: the grammar text, the
   start symbol, the `pddl`, lark and Python versions and our format number, so a change of any
   of them reads another file, never a stale one;
-- it is written by lark to a private temporary file in the same folder and moved into place with
+- it is written by lark to a private temporary file in the same folder, given the header lark
+  expects at the final path (same length: a SHA-256 in hex), and moved into place with
   ``os.replace`` (atomic): a reader sees a whole file or none, and concurrent writers each
   install a whole one;
 - before lark reads it we check it whole: lark's own header (the digest lark computes over the
