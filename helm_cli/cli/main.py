@@ -41,7 +41,7 @@ COMMANDS: dict[str, Entry] = {
     ),
     "abstract": Entry(
         "helm_cli.cli.abstract:abstract_command",
-        "Write the abstract domain and problem of one lattice node as PDDL.",
+        "Write abstract models as PDDL: one node (--node, --level) or a whole lattice (--all).",
     ),
     "explain": Entry(
         "helm_cli.cli.explain:explain_command",
