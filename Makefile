@@ -5,7 +5,7 @@ BIN := $(VENV)/bin
 HELM_BENCHMARKS ?= ../shared/benchmarks/ipc
 export HELM_BENCHMARKS
 
-.PHONY: install install-test demo test lint types pytest bench fmt clean
+.PHONY: install install-test demo test lint types pytest bench bench-paper fmt clean
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -44,6 +44,11 @@ test: lint types pytest
 
 bench: $(VENV)/.test
 	$(BIN)/pytest benchmarks --benchmark-enable --benchmark-only --benchmark-columns=min,median,mean,ops,rounds -p no:randomly
+	$(MAKE) bench-paper
+
+# the HELM paper's table (helm-cli bench --suite paper): bench-out/table.md, runs.csv/json, greedy.png
+bench-paper: $(VENV)/.base
+	$(BIN)/helm-cli bench --suite paper --jobs 2 --plans tests/data/plans --out bench-out
 
 fmt: $(VENV)/.test
 	$(BIN)/ruff format helm_cli tests benchmarks scripts

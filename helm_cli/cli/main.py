@@ -7,6 +7,7 @@ import click
 from helm_cli import __version__
 from helm_cli.cli.abstract import abstract_command
 from helm_cli.cli.batch import batch_command
+from helm_cli.cli.bench import bench_command
 from helm_cli.cli.explain import explain_command
 from helm_cli.cli.lattice import lattice_command
 from helm_cli.cli.validate import validate_command
@@ -24,6 +25,7 @@ for command in (
     abstract_command,
     explain_command,
     batch_command,
+    bench_command,
 ):
     cli.add_command(command)
 

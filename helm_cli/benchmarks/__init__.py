@@ -1,0 +1,1 @@
+"""The paper's evaluation as a reproducible benchmark: suites, runner, table, CSV/JSON and plot."""
