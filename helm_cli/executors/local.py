@@ -1,0 +1,141 @@
+"""Tasks in this process (one job) or in a pool of local worker processes (several).
+
+A worker process that dies breaks Python's whole pool, and every task in flight is lost with
+it, so a death cannot be pinned on one task when several were running. Those tasks become
+*suspects* and are re-run one at a time: a second death is then that task's own, and only a
+task's own deaths (or exceptions) count against its retries. Innocent neighbours of a task
+that kills its worker therefore never run out of retries, and no line is lost.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+import signal
+from collections import deque
+from collections.abc import Callable, Iterator, Sequence
+from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
+from typing import TypeVar
+
+from helm_cli.executors.base import (
+    DEFAULT_RETRIES,
+    ExecutorBase,
+    ExecutorSpec,
+    Outcome,
+    OutcomeStatus,
+    describe,
+)
+
+T = TypeVar("T")
+R = TypeVar("R")
+
+WORKER_DIED = "its worker process died"
+
+
+def _ignore_interrupts() -> None:
+    """Ctrl-C reaches the whole process group; only the parent decides what to cancel."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+class LocalExecutor(ExecutorBase):
+    def __init__(self, jobs: int = 1, retries: int = DEFAULT_RETRIES) -> None:
+        self.jobs = max(1, jobs)
+        self.retries = max(0, retries)
+
+    @classmethod
+    def from_spec(cls, spec: ExecutorSpec) -> LocalExecutor:
+        return cls(spec.jobs, spec.retries)
+
+    def map_completed(self, fn: Callable[[T], R], items: Sequence[T]) -> Iterator[Outcome[R]]:
+        if self.jobs == 1 or len(items) <= 1:
+            return self._serial(fn, items)
+        return self._pool(fn, items)
+
+    def _serial(self, fn: Callable[[T], R], items: Sequence[T]) -> Iterator[Outcome[R]]:
+        for index, item in enumerate(items):
+            for attempt in range(self.retries + 1):
+                try:
+                    value = fn(item)
+                except Exception as error:
+                    if attempt == self.retries:
+                        yield _failed(index, describe(error), attempt + 1)
+                else:
+                    yield Outcome(index, OutcomeStatus.DONE, value)
+                    break
+
+    def _pool(self, fn: Callable[[T], R], items: Sequence[T]) -> Iterator[Outcome[R]]:
+        queue = deque(range(len(items)))
+        failures = [0] * len(items)
+        suspects: set[int] = set()
+        running: dict[Future[R], int] = {}
+        pool = _new_pool(self.jobs)
+        try:
+            while queue or running:
+                while queue and len(running) < self.jobs:
+                    if queue[0] in suspects and running:
+                        break  # a suspect runs alone, so that its death is its own
+                    index = queue.popleft()
+                    running[pool.submit(fn, items[index])] = index
+                    if index in suspects:
+                        break
+                done, _ = wait(running, return_when=FIRST_COMPLETED)
+                lost: list[int] = []
+                retry: list[int] = []
+                for future in sorted(done, key=running.__getitem__):
+                    index = running.pop(future)
+                    error = future.exception()
+                    if error is None:
+                        suspects.discard(index)
+                        yield Outcome(index, OutcomeStatus.DONE, future.result())
+                    elif isinstance(error, BrokenProcessPool):
+                        lost.append(index)
+                    else:
+                        failures[index] += 1
+                        if failures[index] > self.retries:
+                            yield _failed(index, describe(error), failures[index])
+                        else:
+                            retry.append(index)
+                if lost:
+                    # the pool is gone: everything still in flight went with it
+                    lost += [running.pop(f) for f in list(running)]
+                    _terminate(pool)
+                    pool = _new_pool(self.jobs)
+                    if len(lost) == 1:
+                        index = lost[0]
+                        failures[index] += 1
+                        if failures[index] > self.retries:
+                            yield _failed(index, WORKER_DIED, failures[index])
+                        else:
+                            retry.append(index)
+                    else:
+                        suspects.update(lost)
+                        retry += lost
+                queue.extendleft(sorted(retry, reverse=True))
+        finally:
+            for future in running:
+                future.cancel()
+            _terminate(pool)
+
+
+def _failed(index: int, reason: str, attempts: int) -> Outcome[R]:
+    tries = "attempt" if attempts == 1 else "attempts"
+    return Outcome(index, OutcomeStatus.FAILED, reason=f"{reason} ({attempts} {tries})")
+
+
+def _new_pool(jobs: int) -> ProcessPoolExecutor:
+    # forkserver: forking the caller (which may run a progress thread) is unsafe; spawn is slower
+    context = multiprocessing.get_context("forkserver")
+    return ProcessPoolExecutor(jobs, mp_context=context, initializer=_ignore_interrupts)
+
+
+def _terminate(pool: ProcessPoolExecutor) -> None:
+    """Stop now: running tasks are abandoned (an interrupt, or a pool already broken).
+
+    ``ProcessPoolExecutor`` only gained ``terminate_workers`` in Python 3.14; before that the
+    processes are reached through its ``_processes`` table.
+    """
+    processes = getattr(pool, "_processes", None) or {}
+    for process in list(processes.values()):
+        if process.is_alive():
+            process.terminate()
+    pool.shutdown(wait=True, cancel_futures=True)
