@@ -9,10 +9,10 @@ through ``Reorder``; callers that show progress count completions as they come.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterable, Iterator, Sequence
+from collections.abc import Callable, Generator, Iterable, Sequence
 from dataclasses import dataclass
 from enum import Enum
-from typing import Generic, Protocol, TypeVar
+from typing import Generic, Protocol, TypeAlias, TypeVar
 
 from helm_cli.errors import HelmError
 
@@ -24,7 +24,8 @@ DEFAULT_RETRIES = 2
 
 class OutcomeStatus(Enum):
     DONE = "done"  # the function returned; ``value`` is its result
-    FAILED = "failed"  # it raised, or every attempt lost its worker; ``reason`` says which
+    FAILED = "failed"  # it raised on every attempt; ``reason`` has the last exception
+    LOST = "lost"  # its worker died on every attempt (killed, out of memory, crashed)
 
 
 @dataclass(frozen=True)
@@ -37,6 +38,10 @@ class Outcome(Generic[R]):
     @property
     def done(self) -> bool:
         return self.status is OutcomeStatus.DONE
+
+
+Outcomes: TypeAlias = Generator[Outcome[R], None, None]
+"""A stream of outcomes; closing it (``.close()``) cancels the tasks that have not finished."""
 
 
 @dataclass(frozen=True)
@@ -65,11 +70,11 @@ class ExecutorError(HelmError):
 class Executor(Protocol):
     """Runs ``fn`` over items; ``fn`` and the items must pickle (they may cross processes)."""
 
-    def map_completed(self, fn: Callable[[T], R], items: Sequence[T]) -> Iterator[Outcome[R]]:
+    def map_completed(self, fn: Callable[[T], R], items: Sequence[T]) -> Outcomes[R]:
         """Outcomes as tasks finish; closing the iterator cancels the tasks not yet finished."""
         ...
 
-    def map_ordered(self, fn: Callable[[T], R], items: Sequence[T]) -> Iterator[Outcome[R]]:
+    def map_ordered(self, fn: Callable[[T], R], items: Sequence[T]) -> Outcomes[R]:
         """The same outcomes in input order, each as soon as it and all before it are done."""
         ...
 
@@ -110,7 +115,7 @@ class Reorder(Generic[R]):
         return [self._held[i] for i in sorted(self._held)]
 
 
-def in_order(outcomes: Iterable[Outcome[R]]) -> Iterator[Outcome[R]]:
+def in_order(outcomes: Iterable[Outcome[R]]) -> Outcomes[R]:
     reorder: Reorder[R] = Reorder()
     for outcome in outcomes:
         yield from reorder.push(outcome)
@@ -119,10 +124,10 @@ def in_order(outcomes: Iterable[Outcome[R]]) -> Iterator[Outcome[R]]:
 class ExecutorBase:
     """``map_ordered`` and the context manager, from a subclass's ``map_completed``."""
 
-    def map_completed(self, fn: Callable[[T], R], items: Sequence[T]) -> Iterator[Outcome[R]]:
+    def map_completed(self, fn: Callable[[T], R], items: Sequence[T]) -> Outcomes[R]:
         raise NotImplementedError
 
-    def map_ordered(self, fn: Callable[[T], R], items: Sequence[T]) -> Iterator[Outcome[R]]:
+    def map_ordered(self, fn: Callable[[T], R], items: Sequence[T]) -> Outcomes[R]:
         return in_order(self.map_completed(fn, items))
 
     def check_files(self, paths: Sequence[str]) -> None:

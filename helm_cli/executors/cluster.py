@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import logging
 import os
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Sequence
 from typing import Any, TypeVar
 
 from helm_cli.executors.base import (
@@ -25,6 +25,7 @@ from helm_cli.executors.base import (
     ExecutorError,
     ExecutorSpec,
     Outcome,
+    Outcomes,
     OutcomeStatus,
     describe,
 )
@@ -123,7 +124,7 @@ class DaskExecutor(ExecutorBase):
                     "files exist at the same absolute paths (a shared or copied folder)",
                 )
 
-    def map_completed(self, fn: Callable[[T], R], items: Sequence[T]) -> Iterator[Outcome[R]]:
+    def map_completed(self, fn: Callable[[T], R], items: Sequence[T]) -> Outcomes[R]:
         distributed = _import_distributed()
         from distributed.scheduler import KilledWorker
 
@@ -142,10 +143,11 @@ class DaskExecutor(ExecutorBase):
                 error = future.exception()
                 if isinstance(error, KilledWorker):
                     attempts = error.allowed_failures + 1
-                    reason = f"its worker died on each of {attempts} attempts"
+                    reason = f"its worker died ({attempts} attempts, each on another worker)"
+                    yield Outcome(index, OutcomeStatus.LOST, reason=reason)
                 else:
                     reason = f"{describe(error)} ({self.retries + 1} attempts)"
-                yield Outcome(index, OutcomeStatus.FAILED, reason=reason)
+                    yield Outcome(index, OutcomeStatus.FAILED, reason=reason)
         finally:
             pending = [f for f in futures if f.key not in finished]
             if pending:

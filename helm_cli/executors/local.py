@@ -12,7 +12,7 @@ from __future__ import annotations
 import multiprocessing
 import signal
 from collections import deque
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from typing import TypeVar
@@ -22,6 +22,7 @@ from helm_cli.executors.base import (
     ExecutorBase,
     ExecutorSpec,
     Outcome,
+    Outcomes,
     OutcomeStatus,
     describe,
 )
@@ -46,12 +47,12 @@ class LocalExecutor(ExecutorBase):
     def from_spec(cls, spec: ExecutorSpec) -> LocalExecutor:
         return cls(spec.jobs, spec.retries)
 
-    def map_completed(self, fn: Callable[[T], R], items: Sequence[T]) -> Iterator[Outcome[R]]:
+    def map_completed(self, fn: Callable[[T], R], items: Sequence[T]) -> Outcomes[R]:
         if self.jobs == 1 or len(items) <= 1:
             return self._serial(fn, items)
         return self._pool(fn, items)
 
-    def _serial(self, fn: Callable[[T], R], items: Sequence[T]) -> Iterator[Outcome[R]]:
+    def _serial(self, fn: Callable[[T], R], items: Sequence[T]) -> Outcomes[R]:
         for index, item in enumerate(items):
             for attempt in range(self.retries + 1):
                 try:
@@ -63,7 +64,7 @@ class LocalExecutor(ExecutorBase):
                     yield Outcome(index, OutcomeStatus.DONE, value)
                     break
 
-    def _pool(self, fn: Callable[[T], R], items: Sequence[T]) -> Iterator[Outcome[R]]:
+    def _pool(self, fn: Callable[[T], R], items: Sequence[T]) -> Outcomes[R]:
         queue = deque(range(len(items)))
         failures = [0] * len(items)
         suspects: set[int] = set()
@@ -104,7 +105,7 @@ class LocalExecutor(ExecutorBase):
                         index = lost[0]
                         failures[index] += 1
                         if failures[index] > self.retries:
-                            yield _failed(index, WORKER_DIED, failures[index])
+                            yield _failed(index, WORKER_DIED, failures[index], OutcomeStatus.LOST)
                         else:
                             retry.append(index)
                     else:
@@ -117,9 +118,11 @@ class LocalExecutor(ExecutorBase):
             _terminate(pool)
 
 
-def _failed(index: int, reason: str, attempts: int) -> Outcome[R]:
+def _failed(
+    index: int, reason: str, attempts: int, status: OutcomeStatus = OutcomeStatus.FAILED
+) -> Outcome[R]:
     tries = "attempt" if attempts == 1 else "attempts"
-    return Outcome(index, OutcomeStatus.FAILED, reason=f"{reason} ({attempts} {tries})")
+    return Outcome(index, status, reason=f"{reason} ({attempts} {tries})")
 
 
 def _new_pool(jobs: int) -> ProcessPoolExecutor:

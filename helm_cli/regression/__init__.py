@@ -1,0 +1,1 @@
+"""Regression checks of batch results against accepted ones (``batch --expect``)."""
