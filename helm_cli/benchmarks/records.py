@@ -14,6 +14,7 @@ class RunStatus(Enum):
     UNDECIDED = "undecided"  # a validity check ran out of its SAT budget
     NO_PLAN = "no-plan"  # the planner found no robot plan: nothing to perturb
     NO_FOILS = "no-foils"  # fewer foils than |F| could be generated for this ℙ
+    ERROR = "error"  # the problem's worker raised or died; the message says why
 
     @property
     def has_result(self) -> bool:

@@ -158,13 +158,13 @@ def table_markdown(rows: Sequence[Row], methods: Sequence[str], conditions: str)
         body.append(cells)
     lines += _table(header, body)
     lines += ["", "## Optimality and timeouts", ""]
-    header = ["Domain", "\\|F\\|", "skipped"]
+    header = ["Domain", "\\|F\\|", "skipped (errors)"]
     for m in methods:
         header += [f"{m} proven optimal", f"{m} timeouts"]
     header.append("greedy vs optimum")
     body = []
     for row in rows:
-        cells = [_domain(row.domain), str(row.foil_count), str(row.skipped)]
+        cells = [_domain(row.domain), str(row.foil_count), f"{row.skipped} ({row.errors})"]
         for m in methods:
             s = row.method(m)
             cells += ["—", "—"] if s is None else [f"{s.optimal}/{row.problems}", str(s.timeouts)]
@@ -265,6 +265,7 @@ def rows_json(rows: Sequence[Row]) -> list[dict[str, Any]]:
                 "foil_count": row.foil_count,
                 "problems": row.problems,
                 "skipped": row.skipped,
+                "errors": row.errors,
                 "predicates": row.predicates,
                 "predicates_cost": row.predicates_cost,
                 "optimum": row.optimum,

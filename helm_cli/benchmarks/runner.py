@@ -19,11 +19,11 @@ from helm_cli.abstraction.consistency import Foil, FoilStatus, minimal_abstracti
 from helm_cli.abstraction.lattice import complete_lattice
 from helm_cli.abstraction.predicates import random_predicates
 from helm_cli.benchmarks.inputs import FoilBatch, FoilSource, PlanSource
-from helm_cli.benchmarks.parallel import run_ordered
 from helm_cli.benchmarks.records import Phases, RunRecord, RunStatus
 from helm_cli.benchmarks.suites import ProblemRef, Suite
 from helm_cli.compiling.compiled import CompiledTask, GroundAction, compile_plan
 from helm_cli.costs import updates_costs
+from helm_cli.executors import ExecutorSpec, open_executor
 from helm_cli.loading.load import load_task
 from helm_cli.loading.plans import read_plan
 from helm_cli.search.problem import ExplanationProblem, SearchStatus
@@ -252,15 +252,32 @@ def _run_method(
 def run_suite(
     config: BenchConfig,
     refs: Sequence[ProblemRef],
-    jobs: int,
+    spec: ExecutorSpec,
     done: Callable[[ProblemRef], None] | None = None,
 ) -> list[RunRecord]:
-    """Every problem's records, in the suite's order whatever ``jobs`` is."""
+    """Every problem's records, in the suite's order wherever and however parallel they ran.
+
+    A problem whose worker raised or died gets ``error`` records carrying the reason: reported,
+    never dropped, and the other problems carry on.
+    """
     work = [ProblemJob(ref, config) for ref in refs]
+    results: dict[int, tuple[RunRecord, ...]] = {}
+    with open_executor(spec) as executor:
+        executor.check_files([str(r.problem_file) for r in refs])
+        for outcome in executor.map_completed(run_problem, work):
+            if outcome.done and outcome.value is not None:
+                results[outcome.index] = outcome.value
+            else:
+                results[outcome.index] = _failed(work[outcome.index], outcome.reason)
+            if done is not None:
+                done(refs[outcome.index])
+    return [record for i in range(len(work)) for record in results[i]]
 
-    def finished(index: int, _: tuple[RunRecord, ...]) -> None:
-        if done is not None:
-            done(refs[index])
 
-    results = run_ordered(run_problem, work, jobs, finished)
-    return [record for records in results for record in records]
+def _failed(job: ProblemJob, reason: str) -> tuple[RunRecord, ...]:
+    shared = _Inputs(job.ref, "", "", 0, (), 0.0, 0, (), 0.0, 0.0)
+    return tuple(
+        _record(shared, size, method, heuristic, RunStatus.ERROR, reason)
+        for size in job.config.foil_sizes
+        for method, heuristic in job.config.methods
+    )

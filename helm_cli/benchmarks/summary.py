@@ -29,7 +29,8 @@ class Row:
     domain: str
     foil_count: int
     problems: int  # problems with foils for this |F|
-    skipped: int  # problems without a robot plan or without enough foils
+    skipped: int  # problems without a robot plan or without enough foils, or that failed
+    errors: int  # of those, problems whose worker raised or died
     predicates: float | None  # average |ℙ|
     predicates_cost: float | None  # average C_ℙ
     methods: tuple[MethodSummary, ...]
@@ -108,6 +109,7 @@ def summarise(
                     foil_count=size,
                     problems=len(with_foils),
                     skipped=len(problems) - len(with_foils),
+                    errors=sum(r.status is RunStatus.ERROR for r in problems.values()),
                     predicates=_mean([float(len(r.predicates)) for r in with_foils]),
                     predicates_cost=_mean([r.predicates_cost for r in with_foils]),
                     methods=tuple(_method(mine, m) for m in methods),

@@ -10,6 +10,7 @@ import click
 from rich.progress import Progress
 
 from helm_cli.benchmarks.outputs import write_outputs
+from helm_cli.benchmarks.records import RunStatus
 from helm_cli.benchmarks.render import SCHEMA, rows_json
 from helm_cli.benchmarks.runner import BenchConfig, run_suite
 from helm_cli.benchmarks.sources import cached_plan, library_foils, planner_available, planner_plan
@@ -17,6 +18,7 @@ from helm_cli.benchmarks.suites import SUITES, discover
 from helm_cli.benchmarks.summary import summarise
 from helm_cli.cli.common import ExitCode, emit_json, handle_errors, json_option, stderr
 from helm_cli.errors import OptionError
+from helm_cli.executors import ExecutorSpec
 
 DEFAULT_BENCHMARKS = "../shared/benchmarks/ipc"
 
@@ -55,7 +57,19 @@ def _methods(text: str, suite_methods: tuple[tuple[str, str], ...]) -> tuple[tup
 @click.option(
     "--timeout", type=click.FloatRange(min=0), default=60.0, show_default=True, help="Per run, s."
 )
-@click.option("--jobs", "-j", type=click.IntRange(min=1), default=1, show_default=True)
+@click.option(
+    "--jobs",
+    "-j",
+    type=click.IntRange(min=1),
+    default=1,
+    show_default=True,
+    help="Problems in parallel local processes.",
+)
+@click.option(
+    "--scheduler",
+    metavar="ADDRESS",
+    help="Run the problems on a Dask cluster: tcp://HOST:PORT, or local:N (helm-cli[cluster]).",
+)
 @click.option("--seed", type=int, default=0, show_default=True, help="Seeds ℙ and the foils.")
 @click.option("--out", type=click.Path(file_okay=False), default="bench-out", show_default=True)
 @click.option(
@@ -71,14 +85,17 @@ def _methods(text: str, suite_methods: tuple[tuple[str, str], ...]) -> tuple[tup
     help="Planner limit per robot plan, s.",
 )
 @json_option
+@click.pass_context
 @handle_errors
 def bench_command(
+    ctx: click.Context,
     suite: str,
     problems: int | None,
     foils: str,
     methods: str,
     timeout: float,
     jobs: int,
+    scheduler: str | None,
     seed: int,
     out: str,
     plans: str | None,
@@ -86,6 +103,8 @@ def bench_command(
     as_json: bool,
 ) -> int:
     """Run a benchmark suite; write table.md, runs.csv, runs.json and greedy.png into --out."""
+    if scheduler and ctx.get_parameter_source("jobs") is not click.core.ParameterSource.DEFAULT:
+        raise OptionError("--jobs and --scheduler exclude each other", None, "give one of them")
     chosen = SUITES[suite]
     sizes = _ints(foils, "--foils")
     picked = _methods(methods, chosen.methods)
@@ -121,15 +140,17 @@ def bench_command(
     load = os.getloadavg()[0]
     with Progress(console=console, transient=True, disable=not console.is_terminal) as progress:
         task = progress.add_task(f"bench {suite}", total=len(refs))
-        records = run_suite(config, refs, jobs, lambda ref: progress.advance(task))
+        spec = ExecutorSpec(jobs=jobs, scheduler=scheduler, retries=1)
+        records = run_suite(config, refs, spec, lambda ref: progress.advance(task))
     wall = time.monotonic() - started
     names = [m for m, _ in picked]
     rows = summarise(records, chosen.domains, sizes, names)
+    where = f"--scheduler {scheduler}" if scheduler else f"--jobs {jobs}"
     conditions = (
         f"{len(refs)} problems, |F| = {', '.join(map(str, sizes))}, methods {', '.join(names)}"
-        f" (astar with the paper's heuristic), --timeout {timeout:g} s per run, --jobs {jobs},"
-        f" --seed {seed}; wall time {wall:.1f} s including robot plans and foil generation, on"
-        f" {os.cpu_count()} cores (load average {load:.2f} at the start)."
+        f" (astar with the paper's heuristic), --timeout {timeout:g} s per run, {where},"
+        f" --seed {seed}; wall time {wall:.1f} s including robot plans and foil generation,"
+        f" on {os.cpu_count()} cores (load average {load:.2f} at the start)."
     )
     settings = {
         "suite": suite,
@@ -138,12 +159,16 @@ def bench_command(
         "methods": [{"method": m, "heuristic": h or None} for m, h in picked],
         "timeout": timeout,
         "jobs": jobs,
+        "scheduler": scheduler,
         "seed": seed,
         "plans": plans,
         "benchmarks": str(root),
     }
     written = write_outputs(out_dir, records, rows, names, settings, conditions)
-    timeouts = sum(r.status.value == "timeout" for r in records)
+    timeouts = sum(r.status is RunStatus.TIMEOUT for r in records)
+    errors = sorted(
+        {(r.domain, r.problem, r.message) for r in records if r.status is RunStatus.ERROR}
+    )
     if as_json:
         emit_json(
             {
@@ -153,6 +178,7 @@ def bench_command(
                 "plot_missing": written.plot_missing or None,
                 "runs": len(records),
                 "timeouts": timeouts,
+                "errors": [{"domain": d, "problem": p, "reason": m} for d, p, m in errors],
                 "wall_seconds": wall,
                 "config": settings,
                 "rows": rows_json(rows),
@@ -163,5 +189,7 @@ def bench_command(
         click.echo(f"wrote {', '.join(str(f) for f in written.files)}", err=True)
     if written.plot_missing:
         click.echo(f"note: {written.plot_missing}", err=True)
+    for domain, problem, reason in errors:
+        click.echo(f"error: {domain}/{problem} failed: {reason}", err=True)
     click.echo(f"{len(records)} runs, {timeouts} timeout(s), {wall:.1f} s wall", err=True)
-    return ExitCode.OK
+    return ExitCode.NEGATIVE if errors else ExitCode.OK
