@@ -14,6 +14,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from helm_cli.compiling.compiled import CompiledTask, GroundAction
+from helm_cli.loading.plans import Plan
 from helm_cli.semantics.abstract import AbstractChecker
 
 
@@ -35,10 +36,8 @@ class FoilBatch:
 
 # (domain file, problem file, stored plans folder or None, cache folder, planner timeout)
 PlanSource = Callable[[Path, Path, Path | None, Path, float], RobotPlan]
-# (compiled task, robot plan, checker, top node Λ = ℙ, how many, seed)
-FoilSource = Callable[
-    [CompiledTask, tuple[GroundAction, ...], AbstractChecker, int, int, int], FoilBatch
-]
+# (compiled task, the robot's plan as read, checker, top node Λ = ℙ, how many, seed)
+FoilSource = Callable[[CompiledTask, Plan, AbstractChecker, int, int, int], FoilBatch]
 
 
 def plan_file_name(domain_file: Path, problem_file: Path) -> str:

@@ -67,7 +67,8 @@ def write_greedy_plot(rows: Sequence[Row], path: Path) -> None:
         axis.set_title(title)
         axis.set_ylabel(unit)
         axis.axhline(0, color="black", linewidth=0.8)
-        axis.legend()
+        if points:
+            axis.legend()
     figure.suptitle("helm-cli bench --suite paper: greedy set cover against the optimum")
     figure.savefig(path, dpi=120)
     plt.close(figure)

@@ -25,7 +25,7 @@ from helm_cli.compiling.compiled import CompiledTask, GroundAction, compile_plan
 from helm_cli.costs import updates_costs
 from helm_cli.executors import ExecutorSpec, open_executor
 from helm_cli.loading.load import load_task
-from helm_cli.loading.plans import read_plan
+from helm_cli.loading.plans import Plan, read_plan
 from helm_cli.search.problem import ExplanationProblem, SearchStatus
 from helm_cli.search.registry import METHODS
 from helm_cli.semantics.abstract import AbstractChecker
@@ -86,7 +86,8 @@ def run_problem(job: ProblemJob) -> tuple[RunRecord, ...]:
     planning = perf_counter() - started
     started = perf_counter()
     compiled = CompiledTask(load_task(ref.domain_file, ref.problem_file))
-    robot = compile_plan(compiled, read_plan(plan.path)) if plan.path is not None else ()
+    robot_plan = read_plan(plan.path) if plan.path is not None else Plan("", ())
+    robot = compile_plan(compiled, robot_plan)
     semantics = Semantics(config.semantics)
     if plan.path is not None and not is_valid(compiled, robot, semantics):
         reason = validate(compiled, robot, semantics).reason()
@@ -106,7 +107,7 @@ def run_problem(job: ProblemJob) -> tuple[RunRecord, ...]:
         names = random_predicates(compiled.task.domain, config.suite.fraction, predicate_seed)
         top = compiled.predicate_mask(names)
         checker = AbstractChecker(compiled, semantics)
-        batch = config.foil_source(compiled, robot, checker, top, largest, foil_seed)
+        batch = config.foil_source(compiled, robot_plan, checker, top, largest, foil_seed)
         if len(batch.foils) >= largest:
             break
     generating = perf_counter() - started

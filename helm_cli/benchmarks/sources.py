@@ -15,7 +15,8 @@ import os
 from pathlib import Path
 
 from helm_cli.benchmarks.inputs import FoilBatch, RobotPlan, plan_file_name
-from helm_cli.compiling.compiled import CompiledTask, GroundAction
+from helm_cli.compiling.compiled import CompiledTask
+from helm_cli.loading.plans import Plan
 from helm_cli.semantics.abstract import AbstractChecker
 
 FOIL_GENERATOR = "perturb"
@@ -61,7 +62,7 @@ def planner_plan(
 
 def library_foils(
     compiled: CompiledTask,
-    robot: tuple[GroundAction, ...],
+    robot: Plan,
     checker: AbstractChecker,
     top: int,
     n: int,
