@@ -86,7 +86,7 @@ class DaskExecutor(ExecutorBase):
                         threads_per_worker=1,
                         processes=True,
                         host="127.0.0.1",
-                        dashboard_address=None,
+                        dashboard_address=":0",  # any free port (its HTTP server always starts)
                         silence_logs=logging.CRITICAL,
                     )
                 self._client = distributed.Client(self._cluster, set_as_default=False)
