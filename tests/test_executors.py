@@ -28,6 +28,7 @@ from hypothesis import strategies as st
 from helm_cli.cli.batch import run_request
 from helm_cli.cli.main import cli
 from helm_cli.executors import (
+    ExecutorError,
     ExecutorSpec,
     LocalExecutor,
     Outcome,
@@ -356,3 +357,14 @@ def test_interrupt_keeps_finished_lines_in_order_and_exits_3(
 
 def _count(path: Path) -> int:
     return len(path.read_text(encoding="utf-8").splitlines()) if path.exists() else 0
+
+
+def test_workers_that_cannot_see_a_file_stop_the_batch_early(cluster: Any) -> None:
+    spec = ExecutorSpec(scheduler=cluster.scheduler_address)
+    with open_executor(spec) as executor:
+        executor.check_files([str(MANIFEST)])  # every worker sees this one
+        with pytest.raises(
+            ExecutorError, match=r"cannot read /nowhere/a\.pddl and 1 more"
+        ) as error:
+            executor.check_files([str(MANIFEST), "/nowhere/a.pddl", "/nowhere/b.pddl"])
+    assert error.value.hint is not None and "same absolute paths" in error.value.hint

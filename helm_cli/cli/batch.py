@@ -222,7 +222,11 @@ def batch_command(
     expect: str | None,
     write_expected: str | None,
 ) -> int:
-    """Run explain requests from a JSON-lines manifest; exit 0 if every line explained, else 1."""
+    """Run explain requests from a JSON-lines manifest, one JSON result per line, in order.
+
+    Exit 0 if every line explained, else 1; with --expect, 0 if nothing changed, else 1;
+    3 when interrupted (Ctrl-C, SIGTERM), keeping the finished lines.
+    """
     if scheduler and ctx.get_parameter_source("jobs") is not click.core.ParameterSource.DEFAULT:
         raise OptionError("--jobs and --scheduler exclude each other", None, "give one of them")
     if expect and write_expected:

@@ -3,7 +3,8 @@
 A worker process that dies breaks Python's whole pool, and every task in flight is lost with
 it, so a death cannot be pinned on one task when several were running. Those tasks become
 *suspects* and are re-run one at a time: a second death is then that task's own, and only a
-task's own deaths (or exceptions) count against its retries. Innocent neighbours of a task
+task's own deaths (or exceptions) count against its retries. (Tasks merely queued in the pool
+when it broke are suspects too, never charged.) Innocent neighbours of a task
 that kills its worker therefore never run out of retries, and no line is lost.
 """
 
@@ -72,7 +73,7 @@ class LocalExecutor(ExecutorBase):
         pool = _new_pool(self.jobs)
         try:
             while queue or running:
-                while queue and len(running) < self.jobs:
+                while queue and len(running) < 2 * self.jobs:  # one queued behind each worker
                     if queue[0] in suspects and running:
                         break  # a suspect runs alone, so that its death is its own
                     index = queue.popleft()
