@@ -100,10 +100,17 @@ def benchmarks(ipc: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
     return root
 
 
+def regression_lines() -> list[str]:
+    """The 30 regression lines, with the paths relative to their folder made absolute."""
+    text = MANIFEST.read_text(encoding="utf-8")
+    text = text.replace('"foils/', f'"{REGRESSION}/foils/')
+    return text.replace('"../plans/', f'"{REGRESSION.parent}/plans/').splitlines()
+
+
 @pytest.fixture
 def mixed_manifest(benchmarks: Path, tmp_path: Path) -> Path:
     """The 30 regression lines with three bad ones and a comment among them."""
-    lines = MANIFEST.read_text(encoding="utf-8").splitlines()
+    lines = regression_lines()
     good = json.loads(lines[6])
     bad = [
         "not JSON at all",
@@ -112,10 +119,7 @@ def mixed_manifest(benchmarks: Path, tmp_path: Path) -> Path:
     ]
     body = [*lines[:5], bad[0], "# a comment", *lines[5:17], bad[1], *lines[17:], bad[2]]
     path = tmp_path / "mixed.jsonl"
-    # the regression manifest's relative paths (foils, plans) stay valid from its own folder
-    text = "\n".join(body).replace('"foils/', f'"{REGRESSION}/foils/')
-    text = text.replace('"../plans/', f'"{REGRESSION.parent}/plans/')
-    path.write_text(text + "\n", encoding="utf-8")
+    path.write_text("\n".join(body) + "\n", encoding="utf-8")
     return path
 
 
@@ -320,26 +324,28 @@ def test_local_cluster_option_runs_the_regression_set(benchmarks: Path) -> None:
 
 @pytest.mark.parametrize(
     ("signum", "options"),
-    [(signal.SIGINT, ("--jobs", "1")), (signal.SIGINT, ("--jobs", "2")), (signal.SIGTERM, ())],
-    ids=["sigint-serial", "sigint-pool", "sigterm"],
+    [
+        pytest.param(signal.SIGINT, ("--jobs", "1"), id="sigint-serial"),
+        pytest.param(signal.SIGINT, ("--jobs", "2"), id="sigint-pool"),
+        pytest.param(signal.SIGTERM, (), id="sigterm"),
+        pytest.param(
+            signal.SIGINT, ("--scheduler", "local:2"), id="sigint-dask", marks=pytest.mark.slow
+        ),
+    ],
 )
 def test_interrupt_keeps_finished_lines_in_order_and_exits_3(
     benchmarks: Path, tmp_path: Path, signum: int, options: tuple[str, ...]
 ) -> None:
-    lines = MANIFEST.read_text(encoding="utf-8").splitlines() * 8  # 240 lines, several seconds
-    manifest = REGRESSION / f".interrupt-{os.getpid()}-{signum}.jsonl"
-    out = tmp_path / "out.jsonl"
-    try:
-        manifest.write_text("\n".join(lines) + "\n", encoding="utf-8")
-        command = [sys.executable, "-m", "helm_cli", "batch", str(manifest), "-o", str(out)]
-        process = subprocess.Popen([*command, *options], stderr=subprocess.PIPE, text=True)
-        deadline = time.monotonic() + 60
-        while time.monotonic() < deadline and _count(out) < 5:
-            time.sleep(0.05)
-        process.send_signal(signum)
-        _, stderr = process.communicate(timeout=60)
-    finally:
-        manifest.unlink(missing_ok=True)
+    lines = regression_lines() * 8  # 240 lines, several seconds
+    manifest, out = tmp_path / "long.jsonl", tmp_path / "out.jsonl"
+    manifest.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    command = [sys.executable, "-m", "helm_cli", "batch", str(manifest), "-o", str(out)]
+    process = subprocess.Popen([*command, *options], stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline and _count(out) < 5:
+        time.sleep(0.05)
+    process.send_signal(signum)
+    _, stderr = process.communicate(timeout=60)
     assert process.returncode == 3, stderr
     assert "interrupted: kept the" in stderr and "Traceback" not in stderr
     kept = [json.loads(x) for x in out.read_text(encoding="utf-8").splitlines()]

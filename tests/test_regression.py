@@ -254,14 +254,12 @@ def test_expect_reports_each_kind_of_change_and_exits_1(benchmarks: Path, tmp_pa
 
 
 def test_a_line_dropped_from_the_manifest_is_missing(benchmarks: Path, tmp_path: Path) -> None:
-    lines = MANIFEST.read_text(encoding="utf-8").splitlines()
+    text = MANIFEST.read_text(encoding="utf-8").replace('"foils/', f'"{REGRESSION}/foils/')
+    lines = text.replace('"../plans/', f'"{REGRESSION.parent}/plans/').splitlines()
     lines[4] = "# line 5 taken out"
-    manifest = REGRESSION / f".dropped-{id(tmp_path)}.jsonl"  # beside the foils it names
-    try:
-        manifest.write_text("\n".join(lines) + "\n", encoding="utf-8")
-        code, _, stderr = batch(str(manifest), "--expect", str(EXPECTED), "-o", str(tmp_path / "o"))
-    finally:
-        manifest.unlink(missing_ok=True)
+    manifest = tmp_path / "dropped.jsonl"
+    manifest.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    code, _, stderr = batch(str(manifest), "--expect", str(EXPECTED), "-o", str(tmp_path / "o"))
     assert code == 1
     assert stderr.splitlines()[0] == (
         "line 5 (barman-pfile01-003-F1): missing: expected, but this run has no result for it"
