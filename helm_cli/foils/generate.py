@@ -26,6 +26,7 @@ from helm_cli.foils.candidates import (
     FoilContext,
     Generator,
     PlannerOptions,
+    PlannerRuns,
     steps_key,
 )
 from helm_cli.foils.mixed import interleave
@@ -85,6 +86,11 @@ class FoilGeneration:
     invalid_at_node: int
     undecided: int
     seconds: float
+    planner_runs: tuple[tuple[str, int], ...] = ()  # (status, count), sorted: abstract plans
+
+    @property
+    def planner_timeouts(self) -> int:
+        return dict(self.planner_runs).get("timeout", 0)
 
     @property
     def kept(self) -> int:
@@ -96,13 +102,13 @@ class FoilGeneration:
 
 
 def _robot_actions(
-    compiled: CompiledTask, robot_plan: Plan | Sequence[GroundAction] | None
+    compiled: CompiledTask, robot_plan: Plan | Sequence[GroundAction] | None, name: str
 ) -> tuple[tuple[GroundAction, ...], str]:
     if robot_plan is None:
-        return (), ""
+        return (), name
     if isinstance(robot_plan, Plan):
-        return compile_plan(compiled, robot_plan), robot_plan.file
-    return tuple(robot_plan), "given plan"
+        return compile_plan(compiled, robot_plan), name or robot_plan.file
+    return tuple(robot_plan), name or "given plan"
 
 
 def generate_foils(
@@ -115,13 +121,16 @@ def generate_foils(
     generator: str = "perturb",
     *,
     node_label: str = "",
+    robot_name: str = "",
     planner: PlannerOptions | None = None,
     max_candidates: int | None = None,
 ) -> FoilGeneration:
     """Up to ``n`` distinct foils for the model ``node`` (a Λ bitmask), reproducibly from ``seed``.
 
     ``robot_plan`` (a read :class:`Plan` or compiled actions) is what ``perturb`` and ``mixed``
-    perturb; it must be valid in the robot's model. ``max_candidates`` caps how many candidates
+    perturb; it must be valid in the robot's model; ``robot_name`` is how the headers name it
+    (default: the plan's file). ``node_label`` names the node (default: its set of predicates).
+    ``max_candidates`` caps how many candidates
     are drawn (the generators bound themselves too: ``perturb`` at 25 per wanted foil).
     """
     started = time.monotonic()
@@ -132,7 +141,7 @@ def generate_foils(
         )
     if n < 1:
         raise OptionError(f"the number of foils must be at least 1, got {n}", None, "e.g. -n 4")
-    robot, robot_name = _robot_actions(compiled, robot_plan)
+    robot, robot_name = _robot_actions(compiled, robot_plan, robot_name)
     if generator in NEEDS_ROBOT_PLAN:
         if not robot:
             raise OptionError(
@@ -148,7 +157,9 @@ def generate_foils(
                 "foils are perturbations of a valid plan; check the plan with helm-cli validate",
             )
     label = node_label or "{" + ", ".join(compiled.predicate_names(node)) + "}"
-    context = FoilContext(compiled, robot, robot_name, node, label, n, planner or PlannerOptions())
+    runs = PlannerRuns()
+    options = planner or PlannerOptions()
+    context = FoilContext(compiled, robot, robot_name, node, label, n, options, runs)
     rng = random.Random(f"helm-cli foils:{seed}:{generator}")
     seen = {steps_key(robot)}
     kept: list[tuple[Candidate, str]] = []
@@ -198,6 +209,7 @@ def generate_foils(
         invalid_at_node=invalid_node,
         undecided=undecided,
         seconds=time.monotonic() - started,
+        planner_runs=tuple(sorted(runs.counts.items())),
     )
 
 
