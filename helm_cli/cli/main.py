@@ -63,6 +63,10 @@ COMMANDS: dict[str, Entry] = {
         "helm_cli.cli.foils:foils_command",
         "Write N foils: plans invalid in the robot's model and valid in the user's (abstract) one.",
     ),
+    "bench": Entry(
+        "helm_cli.cli.bench:bench_command",
+        "Run a benchmark suite; write table.md, runs.csv, runs.json and greedy.png into --out.",
+    ),
 }
 
 
