@@ -49,7 +49,7 @@ COMMANDS: dict[str, Entry] = {
     ),
     "batch": Entry(
         "helm_cli.cli.batch:batch_command",
-        "Run explain requests from a JSON-lines manifest; exit 0 if every line explained, else 1.",
+        "Run explain requests from a JSON-lines manifest, one JSON result per line, in order.",
     ),
     "demo": Entry(
         "helm_cli.cli.demo:demo_command",
