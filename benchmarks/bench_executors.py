@@ -4,9 +4,9 @@ The work is a 200-line manifest: the 30 lines of the CI regression set
 (``tests/data/regression``, five IPC domains) repeated. Each run is what ``batch`` does with
 its executor: ``--jobs 2`` starts its process pool for the batch (included in the time), while
 the Dask workers are a cluster already running (a ``LocalCluster`` with two worker processes on
-127.0.0.1, started once, as ``dask scheduler`` / ``dask worker`` would be). The same 200 tasks
-with a trivial function give each executor's fixed cost per task. Throughputs (lines per second)
-and the overhead per task are printed after the table; the README quotes them.
+127.0.0.1, started once, as ``dask scheduler`` / ``dask worker`` would be). 200 and 1000
+tasks with a trivial function give each executor's cost per task and its start-up. Throughputs
+(lines per second) and the overhead per task are printed after the table; the README quotes them.
 """
 
 from __future__ import annotations
@@ -88,18 +88,34 @@ def test_batch_200_ipc_lines(
     ratios.compare("200 IPC lines", "dask-2 lines", "local-2 lines")
 
 
-@pytest.mark.parametrize("executor", ["local-2", "dask-2"])
-def test_fixed_cost_per_task(benchmark: Any, ratios: Any, scheduler: str, executor: str) -> None:
-    """The same number of tasks doing nothing: what the executor itself costs per task."""
+TRIVIAL = (200, 1000)
+
+
+@pytest.mark.parametrize(
+    ("executor", "tasks"), [(e, n) for e in ("local-2", "dask-2") for n in TRIVIAL]
+)
+def test_fixed_cost_per_task(
+    benchmark: Any, ratios: Any, scheduler: str, executor: str, tasks: int
+) -> None:
+    """Tasks doing nothing: what the executor itself costs. The slope between the two sizes is
+    the cost per task; what is left at zero tasks is the start-up (the local pool's processes)."""
     spec = ExecutorSpec(jobs=2) if executor == "local-2" else ExecutorSpec(scheduler=scheduler)
-    benchmark.group = f"executor overhead: {LINES} trivial tasks, 2 workers"
-    items = list(range(LINES))
+    benchmark.group = "executor overhead: trivial tasks, 2 workers"
     done = benchmark.pedantic(
-        _drain, args=(spec, number, items), rounds=3, iterations=1, warmup_rounds=1
+        _drain, args=(spec, number, list(range(tasks))), rounds=3, iterations=1, warmup_rounds=1
     )
-    assert done == LINES
-    _report(ratios, f"{executor} trivial", benchmark, LINES)
-    ratios.compare("200 trivial tasks", "dask-2 trivial", "local-2 trivial")
+    assert done == tasks
+    name = f"{executor} {tasks} trivial"
+    ratios.record(name, benchmark)
+    small, large = (f"{executor} {n} trivial" for n in TRIVIAL)
+    if tasks == TRIVIAL[-1] and small in ratios.medians and large in ratios.medians:
+        a, b = ratios.medians[small], ratios.medians[large]
+        slope = (b - a) / (TRIVIAL[1] - TRIVIAL[0])
+        ratios.note(
+            f"{executor}: {slope * 1e3:.2f} ms per task, {a - slope * TRIVIAL[0]:.2f} s fixed "
+            f"(trivial tasks: {TRIVIAL[0]} in {a:.2f} s, {TRIVIAL[1]} in {b:.2f} s, medians)"
+        )
+    ratios.compare(f"{tasks} trivial tasks", f"dask-2 {tasks} trivial", f"local-2 {tasks} trivial")
 
 
 def test_serial_reference(benchmark: Any, ratios: Any, requests: list[ExplainRequest]) -> None:

@@ -17,6 +17,7 @@ import subprocess
 import sys
 import time
 from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
@@ -123,13 +124,13 @@ def mixed_manifest(benchmarks: Path, tmp_path: Path) -> Path:
     return path
 
 
-@pytest.fixture(scope="module")
-def cluster() -> Iterator[Any]:
+@contextmanager
+def local_cluster(allowed_failures: int = RETRIES) -> Iterator[Any]:
     """A real Dask cluster: scheduler in this process, two worker processes, all on 127.0.0.1."""
     dask = pytest.importorskip("dask")
     distributed = pytest.importorskip("distributed")
     settings = {
-        "distributed.scheduler.allowed-failures": RETRIES,
+        "distributed.scheduler.allowed-failures": allowed_failures,
         "distributed.scheduler.worker-saturation": 1.0,
     }
     with dask.config.set(settings):
@@ -139,12 +140,27 @@ def cluster() -> Iterator[Any]:
             processes=True,
             host="127.0.0.1",
             dashboard_address=":0",  # any free port (its HTTP server always starts)
-            silence_logs=logging.CRITICAL,
+            silence_logs=logging.WARNING,  # shown by pytest when a test fails
         )
     try:
         yield local
     finally:
         local.close()
+
+
+@pytest.fixture(scope="module")
+def cluster() -> Iterator[Any]:
+    """One cluster for the tests that do not kill workers."""
+    with local_cluster() as local:
+        yield local
+
+
+@pytest.fixture
+def fresh_cluster() -> Iterator[Any]:
+    """A cluster of its own for a test that kills workers (Dask restarts them, but a test must
+    not depend on how fast, nor on the previous test's restarts)."""
+    with local_cluster() as local:
+        yield local
 
 
 # ordering -----------------------------------------------------------------------------------
@@ -206,7 +222,9 @@ def test_local_pool_survives_workers_that_die(tmp_path: Path) -> None:
 # Dask ---------------------------------------------------------------------------------------
 
 
-def test_dask_executor_matches_the_local_one_with_faults(cluster: Any, tmp_path: Path) -> None:
+def test_dask_executor_matches_the_local_one_with_faults(
+    fresh_cluster: Any, tmp_path: Path
+) -> None:
     modes = ["ok", "die-once", "raise", "ok", "die-always", "ok", "slow", "ok"]
     local_dir, dask_dir = tmp_path / "local", tmp_path / "dask"
     local_dir.mkdir()
@@ -215,7 +233,7 @@ def test_dask_executor_matches_the_local_one_with_faults(cluster: Any, tmp_path:
         local = list(
             executor.map_ordered(square, [(x, m, str(local_dir)) for x, m in enumerate(modes)])
         )
-    spec = ExecutorSpec(scheduler=cluster.scheduler_address, retries=RETRIES)
+    spec = ExecutorSpec(scheduler=fresh_cluster.scheduler_address, retries=RETRIES)
     with open_executor(spec) as executor:
         remote = list(
             executor.map_ordered(square, [(x, m, str(dask_dir)) for x, m in enumerate(modes)])
@@ -249,9 +267,7 @@ def test_dask_batch_equals_the_local_batch_on_ipc_lines(cluster: Any, mixed_mani
     assert all(r["exit_code"] == 0 for r in dask if r["ok"])
 
 
-def test_a_worker_killed_mid_batch_loses_no_line(
-    cluster: Any, benchmarks: Path, tmp_path: Path
-) -> None:
+def test_a_worker_killed_mid_batch_loses_no_line(benchmarks: Path, tmp_path: Path) -> None:
     lines = read_manifest(str(MANIFEST))
     requests = [line.request for line in lines if line.request is not None]
     assert len(requests) == 30
@@ -262,19 +278,23 @@ def test_a_worker_killed_mid_batch_loses_no_line(
         (r, str(tmp_path / f"killed-{i}") if i in killers else os.devnull)
         for i, r in enumerate(requests)
     ]
-    spec = ExecutorSpec(scheduler=cluster.scheduler_address, retries=RETRIES)
-    with open_executor(spec) as executor:
-        outcomes = list(executor.map_ordered(flaky_request, jobs))
+    # two deaths allowed per line: Dask may also charge a line that was being handed to a worker
+    # at the moment another line killed it
+    with local_cluster(allowed_failures=2) as cluster:
+        spec = ExecutorSpec(scheduler=cluster.scheduler_address, retries=2)
+        with open_executor(spec) as executor:
+            outcomes = list(executor.map_ordered(flaky_request, jobs))
     assert [o.status for o in outcomes] == [OutcomeStatus.DONE] * 30
     assert _stable([o.value for o in outcomes]) == _stable(reference)
     assert all((tmp_path / f"killed-{i}").exists() for i in killers)
 
 
-def test_a_worker_killed_from_outside_loses_no_line(cluster: Any, tmp_path: Path) -> None:
+def test_a_worker_killed_from_outside_loses_no_line(fresh_cluster: Any, tmp_path: Path) -> None:
     distributed = pytest.importorskip("distributed")
-    client = distributed.Client(cluster.scheduler_address, set_as_default=False)
+    address = fresh_cluster.scheduler_address
+    client = distributed.Client(address, set_as_default=False)
     try:
-        spec = ExecutorSpec(scheduler=cluster.scheduler_address, retries=RETRIES)
+        spec = ExecutorSpec(scheduler=address, retries=RETRIES)
         jobs = [(x, "slow", str(tmp_path)) for x in range(12)]
         with open_executor(spec) as executor:
             values = []
@@ -285,7 +305,6 @@ def test_a_worker_killed_from_outside_loses_no_line(cluster: Any, tmp_path: Path
                     os.kill(pid, signal.SIGKILL)  # as the out-of-memory killer would
                 values.append(outcome.value)
         assert values == [x * x for x in range(12)]
-        client.wait_for_workers(2, timeout=30)  # the nanny restarts it for the next tests
     finally:
         client.close()
 

@@ -134,13 +134,21 @@ class DaskExecutor(ExecutorBase):
         position = {future.key: index for index, future in enumerate(futures)}
         finished: set[str] = set()
         try:
-            for future in distributed.as_completed(futures, loop=self._client.loop):
+            # with_results: the results come with the completions, not one round trip each
+            done = distributed.as_completed(
+                futures, loop=self._client.loop, with_results=True, raise_errors=False
+            )
+            for future, result in done:
                 index = position[future.key]
                 finished.add(future.key)
-                if future.status == "finished":
-                    yield Outcome(index, OutcomeStatus.DONE, future.result())
+                succeeded = future.status == "finished"
+                # the result is here now: free the worker's copy, which a worker's death would
+                # otherwise make Dask recompute
+                future.release()
+                if succeeded:
+                    yield Outcome(index, OutcomeStatus.DONE, result)
                     continue
-                error = future.exception()
+                error = result[1] if isinstance(result, tuple) else result  # (type, value, tb)
                 if isinstance(error, KilledWorker):
                     attempts = error.allowed_failures + 1
                     reason = f"its worker died ({attempts} attempts, each on another worker)"
