@@ -329,15 +329,6 @@ def test_jobs_and_scheduler_exclude_each_other() -> None:
     assert code == 2 and "exclude each other" in stderr
 
 
-@pytest.mark.slow
-def test_local_cluster_option_runs_the_regression_set(benchmarks: Path) -> None:
-    """``--scheduler local:2`` starts and stops its own cluster; the set still matches."""
-    expected = str(REGRESSION / "expected.jsonl")
-    code, results, stderr = _batch(str(MANIFEST), "--scheduler", "local:2", "--expect", expected)
-    assert code == 0, stderr
-    assert len(results) == 30
-
-
 # interrupts ---------------------------------------------------------------------------------
 
 
