@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import importlib.util
 import os
-import tempfile
 from pathlib import Path
 
 from helm_cli.benchmarks.inputs import FoilBatch, RobotPlan, plan_file_name
@@ -46,19 +45,7 @@ def planner_plan(
         return found
     from helm_cli.planning.fast_downward import find_plan
 
-    # Fast Downward's driver writes its translation to output.sas in the working directory, and
-    # unified-planning starts it in ours: two workers planning at once clobber each other's file
-    # ("No such file or directory: 'output.sas'", "Unexpected end of task"). Each planner run
-    # gets its own folder (workers are single-threaded processes, so chdir is safe here).
-    previous = os.getcwd()
-    with tempfile.TemporaryDirectory(prefix="helm-bench-plan-") as folder:
-        os.chdir(folder)
-        try:
-            result = find_plan(
-                Path(previous, domain_file), Path(previous, problem_file), timeout=timeout
-            )
-        finally:
-            os.chdir(previous)
+    result = find_plan(domain_file, problem_file, timeout=timeout)
     if not result.solved:
         message = f"planner: {result.status.value}" + (
             f" ({result.message})" if result.message else ""

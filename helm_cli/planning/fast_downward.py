@@ -9,9 +9,13 @@ caller gets :class:`PlannerMissing` (exit 2 with the ``pip install`` hint), neve
 
 from __future__ import annotations
 
+import contextlib
 import importlib.util
+import os
+import tempfile
 import time
 import warnings
+from collections.abc import Iterator
 from dataclasses import dataclass
 from enum import Enum
 from pathlib import Path
@@ -167,7 +171,7 @@ def find_plan(
     with warnings.catch_warnings():
         # UP cannot tell whether FD supports fluent-valued action costs (woodworking); it does
         warnings.filterwarnings("ignore", message=".*cannot establish whether.*")
-        with OneshotPlanner(name=engine) as solver:
+        with OneshotPlanner(name=engine) as solver, _private_working_directory():
             result = solver.solve(problem, timeout=timeout)
     seconds = time.monotonic() - started
     status = _up_status(result.status.name)
@@ -190,6 +194,20 @@ def find_plan(
         seconds=seconds,
         message=message,
     )
+
+
+@contextlib.contextmanager
+def _private_working_directory() -> Iterator[None]:
+    """Fast Downward's driver writes its translation to ``output.sas`` in the working directory,
+    and unified-planning starts it in ours: two planner runs from one folder (parallel bench or
+    batch workers, two shells) clobber each other's file. Each run gets a folder of its own."""
+    previous = os.getcwd()
+    with tempfile.TemporaryDirectory(prefix="helm-cli-plan-") as folder:
+        os.chdir(folder)
+        try:
+            yield
+        finally:
+            os.chdir(previous)
 
 
 def _optimally() -> Any:
