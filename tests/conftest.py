@@ -43,3 +43,12 @@ def _private_caches(tmp_path_factory: pytest.TempPathFactory) -> Iterator[None]:
     patch.setenv("HELM_CLI_TASK_CACHE", "0")
     yield
     patch.undo()
+
+
+def default_sigint() -> None:
+    """``preexec_fn`` for processes a test interrupts: a shell's background job (``make test &``,
+    some CI runners) starts with SIGINT ignored, and a child inherits that, so Ctrl-C would never
+    reach it. The child gets the default disposition, as it would from a terminal."""
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_DFL)

@@ -23,6 +23,7 @@ from typing import Any
 
 import pytest
 from click.testing import CliRunner
+from conftest import default_sigint
 from hypothesis import given
 from hypothesis import strategies as st
 
@@ -350,7 +351,9 @@ def test_interrupt_keeps_finished_lines_in_order_and_exits_3(
     manifest, out = tmp_path / "long.jsonl", tmp_path / "out.jsonl"
     manifest.write_text("\n".join(lines) + "\n", encoding="utf-8")
     command = [sys.executable, "-m", "helm_cli", "batch", str(manifest), "-o", str(out)]
-    process = subprocess.Popen([*command, *options], stderr=subprocess.PIPE, text=True)
+    process = subprocess.Popen(
+        [*command, *options], stderr=subprocess.PIPE, text=True, preexec_fn=default_sigint
+    )
     deadline = time.monotonic() + 60
     while time.monotonic() < deadline and _count(out) < 5:
         time.sleep(0.05)
