@@ -21,8 +21,11 @@ def _gain(problem: ExplanationProblem, revealed: int, pairs: list[Pair]) -> int:
     return sum(1 for p in pairs if not problem.still_valid(p, revealed))
 
 
-def _best_single(problem: ExplanationProblem, chosen: int, pairs: list[Pair]) -> int | None:
-    best, best_key = None, (INFINITE, 0.0, 0)
+def _best_single(
+    problem: ExplanationProblem, chosen: int, pairs: list[Pair]
+) -> tuple[int | None, tuple[float, float, int], int]:
+    """The best single predicate, its key, and the mask of candidates that refute nothing alone."""
+    best, best_key, idle = None, (INFINITE, 0.0, 0), 0
     for b in problem.candidate_bits:
         if chosen >> b & 1:
             continue
@@ -31,7 +34,46 @@ def _best_single(problem: ExplanationProblem, chosen: int, pairs: list[Pair]) ->
             key = (problem.costs[b] / gain, problem.costs[b], b)
             if key < best_key:
                 best, best_key = 1 << b, key
+        else:
+            idle |= 1 << b
+    return best, best_key, idle
+
+
+def _cheaper_pair(
+    problem: ExplanationProblem,
+    pairs: list[Pair],
+    chosen: int,
+    idle: int,
+    best_key: tuple[float, float, int],
+) -> int | None:
+    """§5's lookahead: two predicates that refute nothing alone but may together, restricted to
+    the relevance sets of the unrefuted pairs and to pairs cheaper than the best single's ratio
+    could allow (a pair refutes at most ``len(pairs)``): cheap, and it finds the pair a greedy on
+    singles misses (satellite + direction against have_image)."""
+    focus = pairs[0].relevant & idle
+    bits = [b for b in problem.candidate_bits if focus >> b & 1]
+    best, key = None, best_key[:2]
+    for a, b in combinations(bits, 2):
+        cost = problem.costs[a] + problem.costs[b]
+        if cost >= best_key[1]:
+            continue
+        step = 1 << a | 1 << b
+        both = [p for p in pairs if p.relevant & step == step]  # only these can be refuted
+        if cost / len(both) >= key[0]:
+            continue
+        gain = _gain(problem, chosen | step, both)
+        if gain and (cost / gain, cost) < key:
+            best, key = step, (cost / gain, cost)
+        if problem.should_stop():
+            break
     return best
+
+
+def _or_relevant(pairs: list[Pair]) -> int:
+    mask = 0
+    for p in pairs:
+        mask |= p.relevant
+    return mask
 
 
 def _best_pair(problem: ExplanationProblem, chosen: int, pairs: list[Pair]) -> int | None:
@@ -59,7 +101,9 @@ def search(problem: ExplanationProblem, k: int = 1, heuristic: str = "") -> Sear
         if problem.should_stop():
             return problem.unfinished("greedy", [], 0.0, rounds, "stopped before greedy finished")
         rounds += 1
-        step = _best_single(problem, chosen, pairs) or _best_pair(problem, chosen, pairs)
+        single, key, idle = _best_single(problem, chosen, pairs)
+        step = single and (_cheaper_pair(problem, pairs, chosen, idle, key) or single)
+        step = step or _best_pair(problem, chosen, pairs)
         if step is None:  # no single or pair refutes anything: the first pair's relevance set
             step = pairs[0].relevant & ~chosen
         chosen |= step
