@@ -46,7 +46,12 @@ from helm_cli.loading.task import (
     Problem,
     Task,
 )
-from helm_cli.semantics.abstract import AbstractChecker, ModelCheck, Verdict
+from helm_cli.semantics.abstract import (
+    DEFAULT_BELIEF_LIMIT,
+    AbstractChecker,
+    ModelCheck,
+    Verdict,
+)
 from helm_cli.semantics.beliefs import belief_check
 from helm_cli.semantics.validation import Semantics
 
@@ -276,17 +281,19 @@ def test_guarded_plans_equal_brute_force() -> None:
         task, steps = case
         compiled = CompiledTask(task)
         actions = compile_plan(compiled, parse_plan_text(plan_text(steps), "guarded.plan"))
-        for semantics in Semantics:
-            checker = AbstractChecker(compiled, semantics, conflict_budget=0)
+        # belief_limit 0 sends what the cheap stages leave to SAT; the default, to beliefs
+        for semantics, limit in itertools.product(Semantics, (0, DEFAULT_BELIEF_LIMIT)):
+            checker = AbstractChecker(compiled, semantics, conflict_budget=0, belief_limit=limit)
             for hidden in (frozenset(), frozenset({"h"}), frozenset({"h", "q0"})):
                 lam = compiled.predicate_mask(hidden)
                 got = checker.check(actions, lam)
                 methods[got.method] += 1
                 expected = reference_valid(task, steps, hidden, semantics is Semantics.STRICT)
-                assert exact(got) == expected, (semantics, sorted(hidden), got)
+                assert exact(got) == expected, (semantics, limit, sorted(hidden), got)
 
     run()
-    assert methods["sat"] >= 40, methods
+    assert methods["sat"] >= 30, methods
+    assert methods["belief"] >= 30, methods
 
 
 def test_correlated_atoms_need_the_exact_stage() -> None:
@@ -423,11 +430,13 @@ def test_sat_stage_equals_brute_force_on_cnf_plans() -> None:
         actions = case.actions()
         expected = satisfiable(n_vars, clauses)
         lam = case.compiled.predicate_mask(["h"])
-        checker = AbstractChecker(case.compiled, Semantics.NOOP, conflict_budget=0)
+        checker = AbstractChecker(case.compiled, Semantics.NOOP, conflict_budget=0, belief_limit=0)
         got = checker.check(actions, lam)
         methods[got.method] += 1
         answers[expected] += 1
         assert exact(got) == expected, (clauses, got)
+        believed = AbstractChecker(case.compiled, Semantics.NOOP, conflict_budget=0)
+        assert exact(believed.check(actions, lam)) == expected
         assert reference_valid(case.task, case.steps, frozenset({"h"}), strict=False) == expected
         assert exact(belief_check(checker, actions, lam)) == expected
         # the robot knows h (false initially): nothing is chosen, all variables are false
@@ -448,13 +457,13 @@ def test_sat_stage_equals_brute_force_on_cnf_plans() -> None:
 def test_sat_decides_where_three_valued_and_witness_cannot() -> None:
     # (x1 or x2) and (not x1 or not x2): satisfiable, but applying every choice violates clause 2
     case = cnf_case(2, [(1, 2), (-1, -2)], [1, 2])
-    got = AbstractChecker(case.compiled, Semantics.NOOP).check(
+    got = AbstractChecker(case.compiled, Semantics.NOOP, belief_limit=0).check(
         case.actions(), case.compiled.predicate_mask(["h"])
     )
     assert (got.verdict, got.method) == (Verdict.VALID, "sat")
     # x1 and (not x1 or x2) and (not x2): unsatisfiable, and no goal atom is certainly false
     case = cnf_case(2, [(1,), (-1, 2), (-2,)], [1, 2])
-    got = AbstractChecker(case.compiled, Semantics.NOOP).check(
+    got = AbstractChecker(case.compiled, Semantics.NOOP, belief_limit=0).check(
         case.actions(), case.compiled.predicate_mask(["h"])
     )
     assert (got.verdict, got.method) == (Verdict.INVALID, "sat")

@@ -27,6 +27,7 @@ from dataclasses import dataclass
 from enum import Enum
 
 from helm_cli.compiling.compiled import CompiledTask, GroundAction
+from helm_cli.semantics.sat import EncodedStep
 from helm_cli.semantics.validation import Semantics
 
 
@@ -72,6 +73,9 @@ class ForcedNoop:
 
 
 DEFAULT_CONFLICT_BUDGET = 100_000
+# reachable states on the cone (atoms that still matter) tracked before falling back to SAT:
+# one-hot structure (a robot's position) keeps most beliefs tiny, where three-valued loses it
+DEFAULT_BELIEF_LIMIT = 128
 HIDDEN_CACHE = 4096
 
 
@@ -83,10 +87,12 @@ class AbstractChecker:
         compiled: CompiledTask,
         semantics: Semantics,
         conflict_budget: int = DEFAULT_CONFLICT_BUDGET,
+        belief_limit: int = DEFAULT_BELIEF_LIMIT,
     ) -> None:
         self.compiled = compiled
         self.semantics = semantics
         self.conflict_budget = conflict_budget
+        self.belief_limit = belief_limit  # 0: straight to SAT
         # bounded: searches visit millions of models; a projection is a few ANDs to redo
         self._hidden: OrderedDict[int, tuple[int, int]] = OrderedDict()
 
@@ -123,10 +129,87 @@ class AbstractChecker:
         return steps, c.init & visible, c.goal_pos & visible, c.goal_neg & visible
 
     def check(self, actions: Sequence[GroundAction], lam: int) -> ModelCheck:
+        if self.semantics is Semantics.NOOP:
+            return self._noop_sliced(actions, lam)
         steps, init, goal_pos, goal_neg = self.view(actions, lam)
-        if self.semantics is Semantics.STRICT:
-            return self._strict(steps, init, goal_pos, goal_neg)
-        return self._noop(steps, init, goal_pos, goal_neg)
+        return self._strict(steps, init, goal_pos, goal_neg)
+
+    def cone(
+        self, actions: Sequence[GroundAction], lam: int
+    ) -> tuple[list[EncodedStep], list[int], int]:
+        """The steps that can matter under ``noop``, effects cut to the atoms read later.
+
+        Backward cone of influence: an atom matters after step ``i`` when the goal or a later
+        step that matters reads it; a step matters when its (visible) effects write an atom that
+        matters after it. Under ``noop`` a step never makes the execution fail, so a step that
+        does not matter changes nothing the rest of the plan or the goal can see: dropping it,
+        and cutting effects to the atoms that matter, keeps every verdict exact. No
+        per-step objects are built: this is the hot path of every search. Returns the steps,
+        the atoms that matter after each, and those that matter at the start.
+        """
+        c = self.compiled
+        visible = ~self.hidden_atoms(lam)
+        need = (c.goal_pos | c.goal_neg) & visible
+        kept: list[EncodedStep] = []
+        after: list[int] = []
+        for a in reversed(actions):
+            if not a.equalities_hold:
+                continue  # certainly never applies: a no-op in every execution
+            add, delete = a.add & need, a.delete & need
+            if add | delete:
+                pre_pos, pre_neg = a.pre_pos & visible, a.pre_neg & visible
+                uncertain = bool(a.pre_predicates & lam) or a.schema.nondeterministic
+                kept.append((True, pre_pos, pre_neg, add, delete, uncertain))
+                after.append(need)
+                need |= pre_pos | pre_neg
+        kept.reverse()
+        after.reverse()
+        return kept, after, need
+
+    def _noop_sliced(self, actions: Sequence[GroundAction], lam: int) -> ModelCheck:
+        """§2 under ``noop`` on the cone: three-valued, two witnesses, then SAT."""
+        c = self.compiled
+        visible = ~self.hidden_atoms(lam)
+        steps, after, need = self.cone(actions, lam)
+        init, gp, gn = c.init & visible & need, c.goal_pos & visible, c.goal_neg & visible
+        true, false = init, need & ~init
+        for _, pre_pos, pre_neg, add, delete, uncertain in steps:
+            if pre_pos & false or pre_neg & true:
+                continue
+            if not uncertain and pre_pos & true == pre_pos and pre_neg & false == pre_neg:
+                true = (true & ~delete) | add
+                false = (false & ~add) | (delete & ~add)
+            else:
+                true &= ~(delete & ~add)
+                false &= ~add
+        if gp & false or gn & true:  # the full pass words the reason (same goal literals)
+            return self._noop(*self.view(actions, lam))
+        if gp & true == gp and gn & false == gn:
+            return ModelCheck(Verdict.VALID, "three-valued")
+        if _reaches(steps, init, gp, gn, True) or _reaches(steps, init, gp, gn, False):
+            return ModelCheck(Verdict.VALID, "witness")
+        found = _belief(steps, after, init, gp, gn, self.belief_limit)
+        if found is not None:
+            verdict = Verdict.VALID if found else Verdict.INVALID
+            why = "" if found else "no resolution of the uncertain steps reaches the goal"
+            return ModelCheck(verdict, "belief", why)
+        return self._sat(steps, init, gp, gn)
+
+    def _sat(self, steps: Sequence[EncodedStep], init: int, gp: int, gn: int) -> ModelCheck:
+        from helm_cli.semantics.sat import encode_and_solve  # most checks never get here
+
+        answer = encode_and_solve(steps, init, gp, gn, self.conflict_budget)
+        if answer is None:
+            return ModelCheck(
+                Verdict.UNDECIDED,
+                "sat",
+                f"SAT conflict budget ({self.conflict_budget}) exhausted; raise --conflict-budget",
+            )
+        if answer:
+            return ModelCheck(Verdict.VALID, "sat")
+        return ModelCheck(
+            Verdict.INVALID, "sat", "no resolution of the uncertain steps reaches the goal"
+        )
 
     # strict: deterministic -------------------------------------------------------
     def _progress_strict(self, steps: Sequence[ProjectedStep], init: int) -> tuple[int, str]:
@@ -231,9 +314,7 @@ class AbstractChecker:
             return ModelCheck(Verdict.VALID, "three-valued")
         if self._witness(steps, init, gp, gn):
             return ModelCheck(Verdict.VALID, "witness")
-        from helm_cli.semantics.sat import encode_and_solve  # most checks never get here
-
-        answer = encode_and_solve(
+        return self._sat(
             [
                 (s.action.equalities_hold, s.pre_pos, s.pre_neg, s.add, s.delete, s.uncertain)
                 for s in steps
@@ -241,18 +322,6 @@ class AbstractChecker:
             init,
             gp,
             gn,
-            self.conflict_budget,
-        )
-        if answer is None:
-            return ModelCheck(
-                Verdict.UNDECIDED,
-                "sat",
-                f"SAT conflict budget ({self.conflict_budget}) exhausted; raise --conflict-budget",
-            )
-        if answer:
-            return ModelCheck(Verdict.VALID, "sat")
-        return ModelCheck(
-            Verdict.INVALID, "sat", "no resolution of the uncertain steps reaches the goal"
         )
 
     @staticmethod
@@ -267,3 +336,42 @@ class AbstractChecker:
             ):
                 state = (state & ~s.delete) | s.add
         return state & gp == gp and not state & gn
+
+
+def _reaches(steps: Sequence[EncodedStep], init: int, gp: int, gn: int, fire: bool) -> bool:
+    """One deterministic resolution: every uncertain step that can apply fires (``fire``), or
+    none does; reaching the goal proves validity."""
+    state = init
+    for _, pre_pos, pre_neg, add, delete, uncertain in steps:
+        if (fire or not uncertain) and state & pre_pos == pre_pos and not state & pre_neg:
+            state = (state & ~delete) | add
+    return state & gp == gp and not state & gn
+
+
+def _belief(
+    steps: Sequence[EncodedStep],
+    after: Sequence[int],
+    init: int,
+    gp: int,
+    gn: int,
+    limit: int,
+) -> bool | None:
+    """Exact reachable states on the cone, each cut to the atoms that matter after the step (so
+    executions differing only in what nothing reads again merge); ``None`` once more than
+    ``limit`` states are reachable."""
+    if limit <= 0:
+        return None
+    belief = {init}
+    for (_, pre_pos, pre_neg, add, delete, uncertain), keep in zip(steps, after, strict=True):
+        reached: set[int] = set()
+        for state in belief:
+            if state & pre_pos == pre_pos and not state & pre_neg:
+                reached.add(((state & ~delete) | add) & keep)
+                if uncertain:
+                    reached.add(state & keep)
+            else:
+                reached.add(state & keep)
+        if len(reached) > limit:
+            return None
+        belief = reached
+    return any(state & gp == gp and not state & gn for state in belief)
