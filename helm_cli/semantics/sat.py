@@ -19,8 +19,13 @@ EncodedStep = tuple[bool, int, int, int, int, bool]
 
 
 class _Encoder:
+    """Atom values as literals. Constants live in two bitmasks and are updated with integer
+    operations (most steps of a long plan touch only constants, or set atoms to constants);
+    only atoms whose value depends on a choice get a literal in ``values``."""
+
     def __init__(self, init: int) -> None:
-        self.init = init
+        self.true = init  # atoms constantly true
+        self.variable = 0  # atoms whose value is the literal in ``values``
         self.values: dict[int, int] = {}
         self.clauses: list[list[int]] = [[TRUE]]
         self.top = 1
@@ -30,15 +35,12 @@ class _Encoder:
         return self.top
 
     def value(self, atom: int) -> int:
-        found = self.values.get(atom)
-        if found is not None:
-            return found
-        return TRUE if self.init >> atom & 1 else FALSE
+        if self.variable >> atom & 1:
+            return self.values[atom]
+        return TRUE if self.true >> atom & 1 else FALSE
 
     def conjunction(self, literals: list[int]) -> int:
-        if FALSE in literals:
-            return FALSE
-        literals = [lit for lit in dict.fromkeys(literals) if lit != TRUE]
+        literals = list(dict.fromkeys(literals))
         if not literals:
             return TRUE
         if len(literals) == 1:
@@ -52,36 +54,44 @@ class _Encoder:
         equalities_hold, pre_pos, pre_neg, add, delete, uncertain = step
         if not equalities_hold:
             return
+        variable, true, values = self.variable, self.true, self.values
+        constant_false = ~(variable | true)
+        if pre_pos & constant_false or pre_neg & ~variable & true:
+            return  # certainly inapplicable
         applicable = self.conjunction(
-            [self.value(x) for x in bits(pre_pos)] + [-self.value(x) for x in bits(pre_neg)]
+            [values[x] for x in bits(pre_pos & variable)]
+            + [-values[x] for x in bits(pre_neg & variable)]
         )
-        if applicable == FALSE:
-            return
         fired = applicable
         if uncertain:
             fired = self.new()
             if applicable != TRUE:
                 self.clauses.append([-fired, applicable])
-        for x in bits(add):
-            old = self.value(x)
-            if old == TRUE or fired == TRUE:
-                self.values[x] = TRUE
-            elif old == FALSE:
-                self.values[x] = fired
-            else:
+        delete &= ~add
+        if fired == TRUE:  # deterministic: constants, in bulk
+            self.true = (true & ~delete) | add
+            self.variable = variable & ~(add | delete)
+            return
+        clauses = self.clauses
+        for x in bits(add & ~true | add & variable):  # constantly true atoms stay true
+            if variable >> x & 1:
+                old = values[x]
                 y = self.new()
-                self.clauses += [[-y, fired, old], [-fired, y], [-old, y]]
-                self.values[x] = y
-        for x in bits(delete & ~add):
-            old = self.value(x)
-            if old == FALSE or fired == TRUE:
-                self.values[x] = FALSE
-            elif old == TRUE:
-                self.values[x] = -fired
-            else:
+                clauses += [[-y, fired, old], [-fired, y], [-old, y]]
+                values[x] = y
+            else:  # constantly false: true exactly when the step fired
+                values[x] = fired
+        for x in bits(delete & (true | variable)):  # constantly false atoms stay false
+            if variable >> x & 1:
+                old = values[x]
                 y = self.new()
-                self.clauses += [[-y, old], [-y, -fired], [-old, fired, y]]
-                self.values[x] = y
+                clauses += [[-y, old], [-y, -fired], [-old, fired, y]]
+                values[x] = y
+            else:
+                values[x] = -fired
+        changed = (add & ~true | add & variable) | (delete & (true | variable))
+        self.variable = variable | changed
+        self.true = true & ~changed
 
 
 def encode_and_solve(
