@@ -73,6 +73,7 @@ class ExplanationProblem:
     stop_requested: bool = False
     undecided: str = ""
     _cache: dict[tuple[int, int], bool] = field(default_factory=dict)
+    _decided: int = 0
 
     def __post_init__(self) -> None:
         compiled = self.checker.compiled
@@ -87,6 +88,10 @@ class ExplanationProblem:
         )
         self.candidates = _or(p.relevant for p in self.pairs)  # predicates worth revealing
         self.candidate_bits = tuple(i for i in bits(self.candidates))
+        # per foil, hidden sets proven valid / invalid: by monotonicity (SEMANTICS.md §2) a
+        # superset of a valid one is valid and a subset of an invalid one invalid
+        self._valid: tuple[list[int], ...] = tuple([] for _ in self.foils)
+        self._invalid: tuple[list[int], ...] = tuple([] for _ in self.foils)
 
     # control ---------------------------------------------------------------------
     def should_stop(self) -> bool:
@@ -107,12 +112,27 @@ class ExplanationProblem:
         key = (pair.foil, hidden)
         cached = self._cache.get(key)
         if cached is None:
+            cached = self._implied(pair.foil, hidden)
+        if cached is None:
             check = self.checker.check(self.foils[pair.foil].actions, hidden)
+            self._decided += 1
             if check.verdict is Verdict.UNDECIDED:
                 self.undecided = check.reason
+            elif check.verdict is Verdict.VALID:
+                self._valid[pair.foil].append(hidden)
+            else:
+                self._invalid[pair.foil].append(hidden)
             cached = check.verdict is not Verdict.INVALID  # undecided is never counted as refuted
-            self._cache[key] = cached
+        self._cache[key] = cached
         return cached
+
+    def _implied(self, foil: int, hidden: int) -> bool | None:
+        """The verdict monotonicity gives from checks already decided, if any."""
+        if any(hidden & v == v for v in self._valid[foil]):
+            return True
+        if any(not hidden & ~i for i in self._invalid[foil]):
+            return False
+        return None
 
     def unrefuted(self, revealed: int, pairs: Sequence[Pair] | None = None) -> list[Pair]:
         return [
@@ -127,7 +147,8 @@ class ExplanationProblem:
 
     @property
     def checks(self) -> int:
-        return len(self._cache)
+        """Checks the checker decided (answers implied by monotonicity are not counted)."""
+        return self._decided
 
     # costs and results ----------------------------------------------------------
     def cost(self, mask: int) -> float:
