@@ -95,7 +95,7 @@ COST_MODELS: Mapping[str, CostModel] = {"updates": updates_costs, "unit": unit_c
 
 def read_cost_file(path: str | Path, task: Task, predicates: Sequence[str]) -> dict[str, float]:
     file = str(path)
-    text = read_text(path)
+    text = read_text(path, "costs")
     data: object
     if file.endswith((".yaml", ".yml")):
         import yaml

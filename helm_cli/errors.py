@@ -81,3 +81,11 @@ def locate(text: str, file: str, needle: str) -> SourceLocation:
         if column >= 0:
             return SourceLocation(file, number, column + 1)
     return SourceLocation(file)
+
+
+def excerpt(text: str, limit: int = 60) -> str:
+    """``text`` cut to ``limit`` characters, saying how much was left out: a quoted 5 MB line
+    must not flood the terminal."""
+    if len(text) <= limit:
+        return text
+    return f"{text[:limit]}... ({len(text) - limit:,} more characters)"

@@ -27,6 +27,7 @@ class FoilStatus(Enum):
     CONSIDERED = "considered"
     VALID_IN_CONCRETE = "valid-in-concrete"
     VALID_IN_NO_NODE = "valid-in-no-node"
+    INVALID_FOR_USER = "invalid-for-user"  # --user LEVEL: that user already sees it fail
     UNDECIDED = "undecided"
 
 
@@ -43,6 +44,7 @@ class AbstractionResult:
     minimal: tuple[int, ...]
     note: str = ""  # why 𝕄_min is empty, or undecided
     undecided: tuple[int, ...] = ()  # nodes that might belong to 𝕄_min: checks were undecided
+    warnings: tuple[str, ...] = ()  # e.g. a foil that looks like it is for another problem
 
     @property
     def considered(self) -> tuple[str, ...]:
@@ -61,9 +63,35 @@ def _concrete_report(foil: Foil, concrete: ModelCheck) -> FoilReport | None:
     return None
 
 
+def foreign_foil_warning(checker: AbstractChecker, foil: Foil) -> str:
+    """A warning when most of the foil's steps cannot apply in the robot's model whatever came
+    before them: a precondition over a static predicate (the map, the types of things) is false
+    in the initial state. Foils for the right problem rarely do that more than once; a foil
+    written for another problem of the domain does it nearly everywhere, and explains nothing."""
+    compiled = checker.compiled
+    static = compiled.atoms_of(compiled.predicate_mask(compiled.task.static_predicates))
+    init = compiled.init
+    impossible = [
+        (index, a)
+        for index, a in enumerate(foil.actions, start=1)
+        if not a.equalities_hold or a.pre_pos & static & ~init or a.pre_neg & static & init
+    ]
+    if len(foil.actions) < 2 or 2 * len(impossible) <= len(foil.actions):
+        return ""
+    index, first = impossible[0]
+    return (
+        f"{foil.name}: {len(impossible)} of its {len(foil.actions)} steps can never apply in "
+        f"the robot's model (the first is step {index} {first.text()}, whose fixed facts do not "
+        "hold in this problem); is this foil for another problem?"
+    )
+
+
 def minimal_abstraction_set(
-    lattice: Lattice, checker: AbstractChecker, foils: Sequence[Foil]
+    lattice: Lattice, checker: AbstractChecker, foils: Sequence[Foil], user: str | None = None
 ) -> AbstractionResult:
+    """𝕄_min of the lattice; with ``user`` (a one-level lattice, ``--user LEVEL``), a foil
+    invalid at that level is reported as already failing for that user."""
+    warnings = tuple(w for w in (foreign_foil_warning(checker, f) for f in foils) if w)
     reports: list[FoilReport] = []
     kept: list[Foil] = []
     per_level: dict[str, dict[int, ModelCheck]] = {}
@@ -80,6 +108,13 @@ def minimal_abstraction_set(
             elif any(c.verdict is Verdict.UNDECIDED for c in checks.values()):
                 first = next(c for c in checks.values() if c.verdict is Verdict.UNDECIDED)
                 report = FoilReport(foil.name, FoilStatus.UNDECIDED, first.reason)
+            elif user is not None:
+                check = next(iter(checks.values()))
+                report = FoilReport(
+                    foil.name,
+                    FoilStatus.INVALID_FOR_USER,
+                    f"already fails for {user}: {check.reason}",
+                )
             else:
                 top = checks[max(checks, key=lambda n: n.bit_count())]
                 report = FoilReport(
@@ -89,7 +124,10 @@ def minimal_abstraction_set(
                 )
         reports.append(report)
     if not kept:
-        return AbstractionResult(tuple(reports), (), "no foil is left to explain")
+        note = "no foil is left to explain"
+        if user is not None and any(r.status is FoilStatus.INVALID_FOR_USER for r in reports):
+            note = f"{user} already sees every foil fail"
+        return AbstractionResult(tuple(reports), (), note, warnings=warnings)
     consistent = [
         n for n in nodes if all(per_level[f.name][n].verdict is Verdict.VALID for f in kept)
     ]
@@ -110,7 +148,7 @@ def minimal_abstraction_set(
             f"{len(undecided)} node(s) could not be decided within the SAT budget, so 𝕄_min "
             "may be incomplete; raise --conflict-budget (0: no limit)"
         )
-    return AbstractionResult(tuple(reports), maximal, note, undecided)
+    return AbstractionResult(tuple(reports), maximal, note, undecided, warnings)
 
 
 def validity_table(

@@ -105,7 +105,7 @@ _TOML_POSITION = re.compile(r"\(at line (\d+), column (\d+)\)")
 def read_lattice(path: str | Path, domain: Domain, compiled: CompiledTask) -> Lattice:
     """Read ``[levels.NAME] unknown = [...]`` tables; check them; derive ℙ and the warnings."""
     file = str(path)
-    text = read_text(path)
+    text = read_text(path, "lattice")
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
@@ -163,9 +163,10 @@ def read_lattice(path: str | Path, domain: Domain, compiled: CompiledTask) -> La
             if level.unknown >> i & 1 and (level.unknown & ~(1 << i)) not in masks
         ]
         if missing:
+            learning = missing[0] if len(missing) == 1 else "any one of " + ", ".join(missing)
             warnings.append(
                 f"not proposition-conserving: no level is one step more concrete than "
-                f"'{level.name}' by learning {', '.join(missing)}"
+                f"'{level.name}' by learning {learning}"
             )
     union = 0
     for level in levels:

@@ -74,7 +74,7 @@ def check_names(
 def read_predicate_file(domain: Domain, path: str | Path) -> tuple[str, ...]:
     """One predicate per line; blank lines and ``#`` or ``;`` comments are ignored."""
     out: list[str] = []
-    for number, line in enumerate(read_text(path).splitlines(), start=1):
+    for number, line in enumerate(read_text(path, "predicates").splitlines(), start=1):
         name = line.split("#")[0].split(";")[0].strip().lower()
         if not name:
             continue

@@ -11,14 +11,17 @@ from helm_cli.abstraction.predicates import check_names
 from helm_cli.abstraction.writer import write_abstract
 from helm_cli.cli.common import (
     ExitCode,
+    check_writable,
     emit_json,
     handle_errors,
     input_file,
     json_option,
+    requires,
     semantics_option,
+    write_output,
 )
 from helm_cli.compiling.compiled import CompiledTask
-from helm_cli.errors import OptionError
+from helm_cli.errors import OptionError, SourceLocation
 from helm_cli.loading.load import load_task
 from helm_cli.semantics.validation import Semantics
 
@@ -31,9 +34,7 @@ from helm_cli.semantics.validation import Semantics
 @click.option(
     "--lattice", "lattice_file", type=input_file, help="Custom lattice TOML (with --level)."
 )
-@click.option(
-    "--out", "out_dir", required=True, type=click.Path(file_okay=False), help="Output folder."
-)
+@click.option("--out", "out_dir", required=True, metavar="DIR", help="Output folder (created).")
 @semantics_option
 @json_option
 @handle_errors
@@ -52,11 +53,13 @@ def abstract_command(
     Under noop, uncertain actions get FOND effects (oneof (and EFFECTS) (and)); under strict the
     deterministic projection is written.
     """
-    task = load_task(domain, problem)
     if (node is None) == (level is None):
         raise OptionError(
             "give exactly one of --node and --level", None, "e.g. --node have_soil_analysis"
         )
+    requires("--lattice", lattice_file, "--level NAME", level is not None)
+    check_writable(out_dir, "folder", "--out")
+    task = load_task(domain, problem)
     if node is not None:
         hidden = check_names(task.domain, node.split(","))
         label = "node {" + ", ".join(hidden) + "}"
@@ -75,10 +78,17 @@ def abstract_command(
         label = f"level {level}"
     files = write_abstract(task, hidden, Semantics(semantics), label)
     out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise OptionError(
+            f"cannot create the folder: {exc.strerror or exc}",
+            SourceLocation(out_dir),
+            "choose a folder you can write to",
+        ) from None
     domain_path, problem_path = out / "domain.pddl", out / "problem.pddl"
-    domain_path.write_text(files.domain, encoding="utf-8")
-    problem_path.write_text(files.problem, encoding="utf-8")
+    write_output(domain_path, files.domain)
+    write_output(problem_path, files.problem)
     if as_json:
         emit_json(
             {

@@ -18,9 +18,9 @@ import click
 from rich.progress import Progress
 
 from helm_cli.abstraction.setup import LatticeChoice
-from helm_cli.cli.common import ExitCode, handle_errors, input_file, stderr
+from helm_cli.cli.common import ExitCode, check_writable, handle_errors, input_file, stderr
 from helm_cli.cli.explain import exit_code
-from helm_cli.errors import HelmError, OptionError
+from helm_cli.errors import HelmError, OptionError, SourceLocation
 from helm_cli.explain.request import ExplainRequest, run_explain
 from helm_cli.loading.load import read_text
 from helm_cli.render.explain import explain_json
@@ -57,29 +57,58 @@ def _is(value: object, wanted: tuple[type, ...]) -> bool:
     return not isinstance(value, bool) and isinstance(value, wanted)
 
 
-def parse_line(text: str, base: Path) -> ExplainRequest:
+_FIELDS_HINT = "fields: " + ", ".join(
+    sorted({*_REQUEST, *_LATTICE, "foils", "costs", "cost_model"})
+)
+
+
+def _field_at(text: str, where: SourceLocation | None, key: str) -> SourceLocation | None:
+    """The column of ``"key"`` in the line, so that an error points at the field."""
+    if where is None:
+        return None
+    column = text.find(f'"{key}"')
+    return SourceLocation(where.file, where.line, column + 1 if column >= 0 else 0)
+
+
+def parse_line(text: str, base: Path, where: SourceLocation | None = None) -> ExplainRequest:
+    """One manifest line; ``where`` (the manifest and the line number) locates its errors."""
     try:
         data = json.loads(text)
     except json.JSONDecodeError as exc:
+        at = SourceLocation(where.file, where.line, exc.colno) if where else None
         raise OptionError(
-            f"not JSON: {exc.msg} at column {exc.colno}", None, "one JSON object per line"
+            f"not JSON: {exc.msg}", at, 'one JSON object per line, e.g. {"domain": "d.pddl", ...}'
         ) from None
     if not isinstance(data, dict):
-        raise OptionError("a manifest line must be a JSON object", None, None)
+        raise OptionError(
+            "a manifest line must be a JSON object",
+            where,
+            'write {"domain": ..., "problem": ..., "foils": [...]} on each line',
+        )
     known = set(_REQUEST) | set(_LATTICE) | {"foils", "costs", "cost_model"}
     unknown = sorted(set(data) - known)
     if unknown:
         raise OptionError(
-            f"unknown field(s): {', '.join(unknown)}", None, f"fields: {', '.join(sorted(known))}"
+            f"unknown field(s): {', '.join(unknown)}",
+            _field_at(text, where, unknown[0]),
+            _FIELDS_HINT,
         )
     for key in ("domain", "problem", "foils"):
         if key not in data:
-            raise OptionError(f"missing field '{key}'", None, None)
+            raise OptionError(
+                f"missing field '{key}'",
+                where,
+                "every line needs domain, problem and foils (a list of plan files)",
+            )
     for key, value in data.items():
         wanted = _TYPES.get(key)
         if value is not None and wanted is not None and not _is(value, wanted):
             names = " or ".join(t.__name__ for t in wanted)
-            raise OptionError(f"field '{key}' must be {names}, got {value!r}", None, None)
+            raise OptionError(
+                f"field '{key}' must be {names}, got {value!r}",
+                _field_at(text, where, key),
+                f'e.g. "{key}": {_EXAMPLES.get(key, "...")}',
+            )
 
     def resolve(value: object) -> str:
         return str(base / str(value))
@@ -89,7 +118,11 @@ def parse_line(text: str, base: Path) -> ExplainRequest:
             data[key] = resolve(data[key])
     foils = data.pop("foils")
     if isinstance(foils, str) or not isinstance(foils, list):
-        raise OptionError("'foils' must be a list of plan files", None, None)
+        raise OptionError(
+            "'foils' must be a list of plan files",
+            _field_at(text, where, "foils"),
+            'e.g. "foils": ["foil1.plan", "foil2.plan"]',
+        )
     lattice = LatticeChoice(
         **{target: data.pop(source) for source, target in _LATTICE.items() if source in data}
     )
@@ -104,13 +137,24 @@ def parse_line(text: str, base: Path) -> ExplainRequest:
             **data,
         )
     except TypeError as exc:
-        raise OptionError(f"bad field: {exc}", None, None) from None
+        raise OptionError(f"bad field: {exc}", where, _FIELDS_HINT) from None
 
 
-def run_line(job: tuple[int, str, str]) -> dict[str, Any]:
-    number, text, base = job
+_EXAMPLES = {
+    "foils": '["foil.plan"]',
+    "seed": "0",
+    "k": "1",
+    "conflict_budget": "100000",
+    "timeout": "60",
+    "abstract_random": "0.5",
+}
+
+
+def run_line(job: tuple[int, str, str, str]) -> dict[str, Any]:
+    number, text, base, manifest = job
+    where = SourceLocation(manifest, number)
     try:
-        request = parse_line(text, Path(base))
+        request = parse_line(text, Path(base), where)
         report = run_explain(request)
         return {
             "line": number,
@@ -125,33 +169,35 @@ def run_line(job: tuple[int, str, str]) -> dict[str, Any]:
             "exit_code": int(ExitCode.BAD_INPUT),
             "error": {
                 "message": error.message,
-                "location": str(error.location) if error.location else None,
+                "location": str(error.location or where),
                 "hint": error.hint,
             },
         }
 
 
-def _jobs(manifest: str) -> Iterator[tuple[int, str, str]]:
+def _jobs(manifest: str) -> Iterator[tuple[int, str, str, str]]:
     base = str(Path(manifest).resolve().parent)
-    for number, line in enumerate(read_text(manifest).splitlines(), start=1):
+    for number, line in enumerate(read_text(manifest, "manifest").splitlines(), start=1):
         if line.strip() and not line.lstrip().startswith("#"):
-            yield number, line, base
+            yield number, line, base, manifest
 
 
 @click.command("batch")
 @click.argument("manifest", type=input_file)
 @click.option(
-    "--jobs", "-j", type=int, default=1, show_default=True, help="Parallel worker processes."
+    "--jobs",
+    "-j",
+    type=click.IntRange(min=1),
+    default=1,
+    show_default=True,
+    help="Parallel worker processes (at least 1).",
 )
-@click.option(
-    "-o",
-    "--output",
-    type=click.Path(dir_okay=False),
-    help="Write JSON lines here instead of stdout.",
-)
+@click.option("-o", "--output", metavar="FILE", help="Write JSON lines here instead of stdout.")
 @handle_errors
 def batch_command(manifest: str, jobs: int, output: str | None) -> int:
     """Run explain requests from a JSON-lines manifest; exit 0 if every line explained, else 1."""
+    if output is not None:
+        check_writable(output, "file", "-o/--output")
     work = list(_jobs(manifest))
     out: TextIO = open(output, "w", encoding="utf-8") if output else sys.stdout  # noqa: SIM115
     console = stderr()

@@ -1,19 +1,32 @@
-"""What every command shares: exit codes, options, error reporting and output."""
+"""What every command shares: exit codes, options, error reporting, interrupts and output paths.
+
+Commands added later (plan, foils, bench, demo, ...) should use these rather than their own:
+``HelmGroup`` formats click's usage errors like ours; ``handle_errors`` turns HelmErrors into
+exit 2 and Ctrl-C into exit 130; ``check_writable`` refuses an output path before long work;
+``exclusive`` and ``requires`` turn meaningless option combinations into errors with a hint;
+``interrupts`` lets a first Ctrl-C stop a search (keeping its best so far) and a second one quit.
+"""
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import json
+import os
+import signal
 import sys
+import tempfile
 import traceback
-from collections.abc import Callable
+from collections.abc import Callable, Iterator, Sequence
 from enum import IntEnum
-from typing import Any, ParamSpec, TypeVar
+from pathlib import Path
+from types import FrameType
+from typing import Any, Literal, ParamSpec, Protocol, TypeVar
 
 import click
 from rich.console import Console
 
-from helm_cli.errors import HelmError
+from helm_cli.errors import HelmError, OptionError, SourceLocation, excerpt
 from helm_cli.semantics.validation import Semantics
 
 P = ParamSpec("P")
@@ -26,9 +39,12 @@ class ExitCode(IntEnum):
     BAD_INPUT = 2  # a file or option is wrong: one-line error, no traceback
     TIMEOUT = 3  # resource limit hit before optimality was proven
     INTERNAL = 4  # a bug in helm-cli: says so and shows the traceback
+    INTERRUPTED = 130  # Ctrl-C outside a search (128 + SIGINT, as shells report it)
 
 
 PIPE_WIDTH = 160  # rich assumes 80 columns off a terminal; tables need more to stay readable
+MESSAGE_LIMIT = 400  # characters of one error or hint line; a 5 MB one-line file stays readable
+GENERIC_HINT = "run 'helm-cli COMMAND --help' for the options and arguments"
 
 
 def stdout() -> Console:
@@ -42,15 +58,116 @@ def stderr() -> Console:
     return Console(stderr=True, highlight=False, soft_wrap=True)
 
 
+# errors ---------------------------------------------------------------------------------------
+
+
+def print_error(message: str, hint: str | None, location: str = "") -> None:
+    """The one error format: ``error: WHERE: what is wrong`` then ``  hint: ...``, each bounded."""
+    where = f"{location}: " if location else ""
+    click.echo(f"error: {where}{excerpt(message, MESSAGE_LIMIT)}", err=True)
+    click.echo(f"  hint: {excerpt(hint or GENERIC_HINT, MESSAGE_LIMIT)}", err=True)
+
+
 def report_error(error: HelmError) -> None:
-    where = f"{error.location}: " if error.location else ""
-    click.echo(f"error: {where}{error.message}", err=True)
-    if error.hint:
-        click.echo(f"  hint: {error.hint}", err=True)
+    print_error(error.message, error.hint, str(error.location) if error.location else "")
+
+
+def report_interrupted() -> None:
+    click.echo("interrupted", err=True)
+
+
+def _param_name(param: click.Parameter | None) -> str:
+    if isinstance(param, click.Option):
+        return "/".join(param.opts)
+    if param is not None:
+        return param.human_readable_name
+    return "a value"
+
+
+def _usage(ctx: click.Context | None) -> str:
+    if ctx is None:
+        return GENERIC_HINT
+    usage = ctx.get_usage().replace("Usage: ", "usage: ", 1)
+    return f"{usage}  (see '{ctx.command_path} --help')"
+
+
+def report_usage_error(error: click.UsageError) -> None:
+    """click's three-line usage errors, in the project's format with a hint."""
+    ctx = error.ctx
+    message = error.message.rstrip(".")
+    hint = _usage(ctx)
+    if isinstance(error, click.NoSuchOption):
+        command = ctx.command_path if ctx else "helm-cli"
+        message = f"no such option '{error.option_name}' for '{command}'"
+        if error.possibilities:
+            hint = f"did you mean {' or '.join(error.possibilities)}? " + hint
+    elif isinstance(error, click.exceptions.NoSuchCommand):
+        message = f"no such command '{error.command_name}'"
+        names = (
+            ", ".join(ctx.command.list_commands(ctx))
+            if ctx and isinstance(ctx.command, click.Group)
+            else ""
+        )
+        hint = f"the commands are: {names}" if names else GENERIC_HINT
+        if error.possibilities:
+            hint = f"did you mean {' or '.join(error.possibilities)}? {hint}"
+    elif isinstance(error, click.MissingParameter):
+        kind = "argument" if isinstance(error.param, click.Argument) else "option"
+        message = f"missing {kind} {_param_name(error.param)}"
+    elif isinstance(error, click.BadParameter):
+        param = error.param
+        message = f"invalid value for {_param_name(param)}: {message}"
+        if param is not None and isinstance(param.type, click.Choice):
+            hint = "choose one of: " + ", ".join(str(c) for c in param.type.choices)
+        elif param is not None and isinstance(param.type, click.types.IntParamType):
+            hint = f"{_param_name(param)} takes a whole number; " + hint
+        elif param is not None and isinstance(param.type, click.types.FloatParamType):
+            hint = f"{_param_name(param)} takes a number; " + hint
+    elif message.startswith("Got unexpected extra argument"):
+        message = "too many arguments: " + message.split("(", 1)[-1].rstrip(")")
+    print_error(message[:1].lower() + message[1:], hint)
+
+
+class HelmGroup(click.Group):
+    """A click group whose usage errors, HelmErrors and Ctrl-C come out in the project's format.
+
+    click's own standalone mode prints three lines ending in ``Error: ...`` and turns Ctrl-C into
+    ``Aborted!`` with exit 1, which here means "negative answer"; this runs click non-standalone
+    and reports each case itself. It applies under ``CliRunner`` too, which calls ``main``.
+    """
+
+    def main(
+        self,
+        args: Sequence[str] | None = None,
+        prog_name: str | None = None,
+        complete_var: str | None = None,
+        standalone_mode: bool = True,
+        **extra: Any,
+    ) -> Any:
+        if not standalone_mode:
+            return super().main(args, prog_name, complete_var, False, **extra)
+        try:
+            code = super().main(args, prog_name, complete_var, False, **extra)
+        except click.exceptions.NoArgsIsHelpError as error:
+            error.show()
+            sys.exit(error.exit_code)
+        except click.UsageError as error:
+            report_usage_error(error)
+            sys.exit(ExitCode.BAD_INPUT)
+        except click.ClickException as error:
+            print_error(error.format_message(), None)
+            sys.exit(ExitCode.BAD_INPUT)
+        except HelmError as error:  # raised while click converts a value (e.g. an input file)
+            report_error(error)
+            sys.exit(ExitCode.BAD_INPUT)
+        except (click.Abort, KeyboardInterrupt):
+            report_interrupted()
+            sys.exit(ExitCode.INTERRUPTED)
+        sys.exit(code if isinstance(code, int) else 0)
 
 
 def handle_errors(command: Callable[P, int]) -> Callable[P, None]:
-    """Turn a command's return value into its exit code and HelmErrors into exit 2."""
+    """Turn a command's return value into its exit code, HelmErrors into exit 2, Ctrl-C into 130."""
 
     @functools.wraps(command)
     def wrapper(*args: P.args, **kwargs: P.kwargs) -> None:
@@ -59,7 +176,14 @@ def handle_errors(command: Callable[P, int]) -> Callable[P, None]:
         except HelmError as error:
             report_error(error)
             sys.exit(ExitCode.BAD_INPUT)
-        except (click.exceptions.Exit, click.ClickException, KeyboardInterrupt):
+        except KeyboardInterrupt:
+            report_interrupted()
+            sys.exit(ExitCode.INTERRUPTED)
+        except BrokenPipeError:  # `helm-cli ... | head`: the reader left; no traceback
+            with contextlib.suppress(OSError):
+                os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+            sys.exit(128 + 13)
+        except (click.exceptions.Exit, click.ClickException):
             raise
         except Exception:
             click.echo(
@@ -73,9 +197,174 @@ def handle_errors(command: Callable[P, int]) -> Callable[P, None]:
     return wrapper
 
 
+# interrupts -------------------------------------------------------------------------------------
+
+
+class Stoppable(Protocol):
+    def request_stop(self) -> None: ...
+
+
+class Interrupts:
+    """Ctrl-C policy: with a search attached, the first Ctrl-C stops it (best so far, exit 3)
+    and a second one quits; otherwise Ctrl-C quits at once (exit 130, via handle_errors)."""
+
+    def __init__(self) -> None:
+        self.target: Stoppable | None = None
+        self.requested = False
+        self.on_first: Callable[[], None] | None = None
+
+    def attach(self, target: Stoppable) -> None:
+        self.target = target
+
+    def detach(self) -> None:
+        self.target = None
+
+    def handle(self, signum: int, frame: FrameType | None) -> None:
+        if self.target is None or self.requested:
+            raise KeyboardInterrupt
+        self.requested = True
+        self.target.request_stop()
+        if self.on_first is not None:
+            self.on_first()
+
+
+@contextlib.contextmanager
+def interrupts() -> Iterator[Interrupts]:
+    policy = Interrupts()
+    previous = signal.signal(signal.SIGINT, policy.handle)
+    try:
+        yield policy
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+# output paths -----------------------------------------------------------------------------------
+
+
+def check_writable(path: str, kind: Literal["file", "folder"], option: str = "") -> None:
+    """Refuse an output path that cannot be written, before any long work starts.
+
+    A file's folder must exist (like VAL and git, nothing is created for it); a folder is created
+    later with its parents, so its nearest existing ancestor must be a writable folder. Writability
+    is probed by creating and removing a temporary entry: permission bits lie for root and for
+    filesystems such as /proc.
+    """
+    target = Path(path)
+    named = f"{option} " if option else ""
+    if kind == "file":
+        if target.is_dir():
+            raise OptionError(
+                "is a folder, not a file",
+                SourceLocation(path),
+                f"{named}takes a file name, e.g. {target / 'out'}",
+            )
+        parent = target.parent
+        if not parent.exists():
+            raise OptionError(
+                f"folder {parent} does not exist",
+                SourceLocation(path),
+                f"create it first (mkdir -p {parent}) or write somewhere else",
+            )
+        if not parent.is_dir():
+            raise OptionError(
+                f"{parent} is a file, not a folder",
+                SourceLocation(path),
+                "choose a path inside an existing folder",
+            )
+        if target.exists() and not os.access(target, os.W_OK):
+            raise OptionError("file is not writable", SourceLocation(path), "check its permissions")
+        probe_dir = parent
+    else:
+        if target.exists() and not target.is_dir():
+            raise OptionError(
+                "is a file, not a folder",
+                SourceLocation(path),
+                f"{named}names the folder to write into; remove the file or choose another name",
+            )
+        probe_dir = target
+        while not probe_dir.exists():
+            probe_dir = probe_dir.parent
+        if not probe_dir.is_dir():
+            raise OptionError(
+                f"{probe_dir} is a file, not a folder",
+                SourceLocation(path),
+                "choose a path whose parents are folders",
+            )
+    try:
+        fd, probe = tempfile.mkstemp(prefix=".helm-cli-probe-", dir=probe_dir)
+        os.close(fd)
+        os.unlink(probe)
+    except OSError as exc:
+        where = "" if probe_dir == target else f" (in {probe_dir})"
+        raise OptionError(
+            f"cannot write here{where}: {exc.strerror or exc}",
+            SourceLocation(path),
+            "choose a folder you can write to",
+        ) from None
+
+
+def write_output(path: str | Path, text: str) -> None:
+    """Write a result file; a failure (disk full, removed folder) is an error, not a traceback."""
+    try:
+        Path(path).write_text(text, encoding="utf-8")
+    except OSError as exc:
+        raise OptionError(
+            f"cannot write: {exc.strerror or exc}",
+            SourceLocation(str(path)),
+            "check the disk space and the folder's permissions",
+        ) from None
+
+
+# option checks ----------------------------------------------------------------------------------
+
+
+def exclusive(*options: tuple[str, object]) -> None:
+    """At most one of these options: ``exclusive(("--json", as_json), ("--markdown", md))``."""
+    given = [name for name, value in options if value not in (None, False, ())]
+    if len(given) > 1:
+        raise OptionError(
+            f"{' and '.join(given)} cannot be combined",
+            None,
+            f"give only one of {', '.join(name for name, _ in options)}",
+        )
+
+
+def requires(option: str, given: object, needed: str, present: bool) -> None:
+    """``option`` only means something together with ``needed``."""
+    if given not in (None, False, ()) and not present:
+        raise OptionError(
+            f"{option} only applies with {needed}",
+            None,
+            f"add {needed}, or drop {option}",
+        )
+
+
 def emit_json(document: dict[str, Any]) -> None:
     click.echo(json.dumps(document, indent=2, sort_keys=False))
 
+
+# options ----------------------------------------------------------------------------------------
+
+
+class InputFile(click.ParamType):  # type: ignore[type-arg]
+    """An input file argument: a folder is refused in the project's format; a missing file is
+    reported where it is read (so that every error names the file)."""
+
+    name = "file"
+
+    def convert(self, value: Any, param: click.Parameter | None, ctx: click.Context | None) -> str:
+        text = str(os.fspath(value))
+        if os.path.isdir(text):
+            what = param.human_readable_name if param is not None else "this argument"
+            raise OptionError(
+                "is a folder, not a file",
+                SourceLocation(text),
+                f"{what} names a file, e.g. {Path(text) / 'domain.pddl'}",
+            )
+        return text
+
+
+input_file = InputFile()
 
 semantics_option = click.option(
     "--semantics",
@@ -88,8 +377,9 @@ semantics_option = click.option(
 json_option = click.option(
     "--json", "as_json", is_flag=True, help="Print one JSON document, nothing else."
 )
-
-input_file = click.Path(exists=False, dir_okay=False, path_type=str)
+verbose_option = click.option(
+    "-v", "--verbose", is_flag=True, help="List everything instead of summarising long lists."
+)
 
 
 def lattice_options(command: Callable[P, R]) -> Callable[P, R]:
@@ -125,5 +415,6 @@ conflict_budget_option = click.option(
     type=click.IntRange(min=0),
     default=100_000,
     show_default=True,
-    help="SAT conflicts allowed per validity check before it is reported undecided (0: no limit).",
+    help="SAT conflicts allowed per validity check before it is reported undecided "
+    "(0: no limit, like --timeout 0).",
 )

@@ -2,10 +2,6 @@
 
 from __future__ import annotations
 
-import signal
-import threading
-from types import FrameType
-
 import click
 
 from helm_cli.abstraction.setup import LatticeChoice
@@ -13,14 +9,19 @@ from helm_cli.cli.common import (
     ExitCode,
     conflict_budget_option,
     emit_json,
+    exclusive,
     handle_errors,
     input_file,
+    interrupts,
     json_option,
     lattice_options,
+    requires,
     semantics_option,
     stderr,
     stdout,
+    verbose_option,
 )
+from helm_cli.cli.progress import ProgressLine
 from helm_cli.costs import COST_MODELS
 from helm_cli.explain.request import ExplainReport, ExplainRequest, run_explain
 from helm_cli.render.explain import explain_json, explain_markdown, explain_text
@@ -54,9 +55,7 @@ def exit_code(report: ExplainReport) -> ExitCode:
 @click.option(
     "--heuristic",
     type=click.Choice(list(HEURISTICS)),
-    default="hitting-set",
-    show_default=True,
-    help="For --method astar.",
+    help="For --method astar (default hitting-set).",
 )
 @click.option(
     "-k",
@@ -68,17 +67,24 @@ def exit_code(report: ExplainReport) -> ExitCode:
 )
 @semantics_option
 @click.option(
-    "--cost-model", type=click.Choice(list(COST_MODELS)), default="updates", show_default=True
+    "--cost-model", type=click.Choice(list(COST_MODELS)), help="updates (default) or unit."
 )
-@click.option("--costs", "costs_file", type=input_file, help="TOML/YAML: predicate = cost.")
+@click.option(
+    "--costs",
+    "costs_file",
+    type=input_file,
+    help="TOML/YAML: predicate = cost; the others keep their updates cost.",
+)
 @click.option(
     "--timeout",
     type=float,
-    help="Seconds; on expiry the best explanation so far is returned, exit 3.",
+    help="Seconds for the search (0: no limit); on expiry the best explanation so far is "
+    "returned, exit 3.",
 )
 @conflict_budget_option
 @json_option
 @click.option("--markdown", is_flag=True, help="Print Markdown instead of text.")
+@verbose_option
 @handle_errors
 def explain_command(
     domain: str,
@@ -92,21 +98,26 @@ def explain_command(
     lattice_file: str | None,
     user: str | None,
     method: str,
-    heuristic: str,
+    heuristic: str | None,
     k: int,
     semantics: str,
-    cost_model: str,
+    cost_model: str | None,
     costs_file: str | None,
     timeout: float | None,
     conflict_budget: int,
     as_json: bool,
     markdown: bool,
+    verbose: bool,
 ) -> int:
     """Find the cheapest predicates to reveal so that every foil visibly fails.
 
     Exit 0 explained, 1 nothing to explain or no explanation, 2 bad input, 3 timeout (or a
-    resource limit) before optimality was proven.
+    resource limit) before optimality was proven, 130 interrupted before the search.
     """
+    exclusive(("--json", as_json), ("--markdown", markdown))
+    exclusive(("--costs", costs_file), ("--cost-model", cost_model))
+    requires("--heuristic", heuristic, "--method astar", method == "astar")
+    requires("--user", user, "--lattice FILE", lattice_file is not None)
     request = ExplainRequest(
         domain=domain,
         problem=problem,
@@ -115,41 +126,26 @@ def explain_command(
         lattice=LatticeChoice(abstract, abstract_file, abstract_random, seed, lattice_file),
         user=user,
         method=method,
-        heuristic=heuristic if method == "astar" else "",
+        heuristic=(heuristic or "hitting-set") if method == "astar" else "",
         k=k,
         semantics=semantics,
-        cost_model=cost_model,
+        cost_model=cost_model or "updates",
         costs_file=costs_file,
         timeout=timeout,
         conflict_budget=conflict_budget,
     )
-    holder: list[ExplanationProblem] = []
+    with interrupts() as ctrl_c, ProgressLine(stderr()) as progress:
+        ctrl_c.on_first = progress.stop_requested
 
-    def on_interrupt(signum: int, frame: FrameType | None) -> None:
-        if not holder:
-            raise KeyboardInterrupt
-        holder[0].request_stop()
+        def searching(problem: ExplanationProblem) -> None:
+            ctrl_c.attach(problem)
+            progress.watch(problem)
 
-    previous = signal.signal(signal.SIGINT, on_interrupt)
-    console = stderr()
-    status = console.status(
-        f"searching for explanations ({method}); Ctrl-C returns the best so far"
-    )
-    # the spinner appears only on a terminal, and only once the work has taken a second
-    timer = threading.Timer(1.0, status.start)
-    timer.daemon = True
-    if console.is_terminal and not as_json:
-        timer.start()
-    try:
-        report = run_explain(request, holder.append)
-    finally:
-        timer.cancel()
-        status.stop()
-        signal.signal(signal.SIGINT, previous)
+        report = run_explain(request, searching, on_phase=progress.phase)
     if as_json:
         emit_json(explain_json(report))
     elif markdown:
-        click.echo(explain_markdown(report), nl=False)
+        click.echo(explain_markdown(report, verbose), nl=False)
     else:
-        stdout().print(explain_text(report))
+        stdout().print(explain_text(report, verbose))
     return exit_code(report)

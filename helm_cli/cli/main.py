@@ -7,12 +7,13 @@ import click
 from helm_cli import __version__
 from helm_cli.cli.abstract import abstract_command
 from helm_cli.cli.batch import batch_command
+from helm_cli.cli.common import HelmGroup
 from helm_cli.cli.explain import explain_command
 from helm_cli.cli.lattice import lattice_command
 from helm_cli.cli.validate import validate_command
 
 
-@click.group(context_settings={"help_option_names": ["-h", "--help"]})
+@click.group(cls=HelmGroup, context_settings={"help_option_names": ["-h", "--help"]})
 @click.version_option(__version__, prog_name="helm-cli")
 def cli() -> None:
     """Explain AI plans to users who know the task at a coarser level of detail (HELM)."""

@@ -11,7 +11,7 @@ from helm_cli.abstraction.consistency import (
     Foil,
     minimal_abstraction_set,
 )
-from helm_cli.abstraction.lattice import Lattice
+from helm_cli.abstraction.lattice import Lattice, Level
 from helm_cli.abstraction.setup import LatticeChoice, build_lattice, load_foils
 from helm_cli.compiling.compiled import CompiledTask, compile_plan
 from helm_cli.costs import COST_MODELS, read_cost_file
@@ -56,6 +56,7 @@ class ExplainReport:
     explanations: tuple[ExplainedSet, ...]
     stopped: bool  # the timeout or an interrupt ended the search
     seconds: float
+    user_model: tuple[str, tuple[str, ...]] | None = None  # --user LEVEL: (name, Λ)
 
 
 class InvalidRobotPlan(OptionError):
@@ -63,10 +64,15 @@ class InvalidRobotPlan(OptionError):
 
 
 def run_explain(
-    request: ExplainRequest, problem_hook: Callable[[ExplanationProblem], None] | None = None
+    request: ExplainRequest,
+    problem_hook: Callable[[ExplanationProblem], None] | None = None,
+    *,
+    on_phase: Callable[[str], None] | None = None,
 ) -> ExplainReport:
-    """The whole pipeline; ``problem_hook`` sees the search problem first (the CLI's Ctrl-C)."""
+    """The whole pipeline; ``problem_hook`` sees the search problem first (the CLI's Ctrl-C
+    and progress line), ``on_phase`` is told what is being done (the progress line)."""
     started = time.monotonic()
+    phase = on_phase or (lambda text: None)
     if request.method not in METHODS:
         raise OptionError(
             f"unknown method '{request.method}'", None, f"choose one of: {', '.join(METHODS)}"
@@ -82,21 +88,54 @@ def run_explain(
             f"choose one of: {', '.join(HEURISTICS)}",
         )
     if request.timeout is not None and not request.timeout >= 0:
-        raise OptionError("--timeout must be a non-negative number of seconds", None, None)
+        raise OptionError(
+            f"--timeout must be a non-negative number of seconds, got {request.timeout}",
+            None,
+            "e.g. --timeout 60; 0 means no limit (like --conflict-budget 0)",
+        )
     if request.k < 1:
-        raise OptionError("-k must be at least 1", None, None)
+        raise OptionError(
+            f"-k must be at least 1, got {request.k}",
+            None,
+            "-k N asks for the N cheapest minimal explanations; the default is 1",
+        )
+    if request.conflict_budget < 0:
+        raise OptionError(
+            f"--conflict-budget must be at least 0, got {request.conflict_budget}",
+            None,
+            "0 means no limit (like --timeout 0)",
+        )
+    if request.heuristic and request.method != "astar":
+        raise OptionError(
+            f"--heuristic only applies with --method astar, not {request.method}",
+            None,
+            "add --method astar, or drop --heuristic",
+        )
+    if request.method == "greedy" and request.k > 1:
+        raise OptionError(
+            "-k only applies to the exact methods; greedy finds one explanation",
+            None,
+            "use --method ihs (the default) with -k, or drop -k",
+        )
     if not request.foils:
         raise OptionError("no foil given", None, "pass at least one foil plan file")
     semantics = Semantics(request.semantics)
+    phase(f"loading {request.domain} and {request.problem}")
     compiled = CompiledTask(load_task(request.domain, request.problem))
+    if request.plan is not None:
+        phase(f"validating the robot's plan {request.plan}")
     plan_result = _robot_plan(compiled, request, semantics)
     lattice = build_lattice(compiled, request.lattice)
     names = compiled.predicate_names(lattice.predicates)
     costs = _costs(compiled, request, names)
+    phase(f"loading {len(request.foils)} foil(s)")
     foils = load_foils(compiled, request.foils)
     checker = AbstractChecker(compiled, semantics, request.conflict_budget)
+    phase("checking which user models could have proposed the foils")
+    user_model = None
     if request.user is not None:
-        abstraction = _for_user(lattice, checker, foils, request.user)
+        abstraction, level = _for_user(lattice, checker, foils, request.user)
+        user_model = (level.name, compiled.predicate_names(level.unknown))
     else:
         abstraction = minimal_abstraction_set(lattice, checker, foils)
     models = abstraction.minimal
@@ -111,12 +150,14 @@ def run_explain(
             considered,
             tuple(models),
             {index[p]: c for p, c in costs.items()},
-            request.timeout,
+            request.timeout or None,  # 0: no limit
         )
         if problem_hook is not None:
             problem_hook(problem)
+        phase(f"searching ({request.method})")
         search = METHODS[request.method](problem, request.k, request.heuristic)
         stopped = problem.should_stop()
+        phase("describing the explanations")
         explained = tuple(
             assemble(compiled, checker, considered, models, lattice, e) for e in search.explanations
         )
@@ -131,6 +172,7 @@ def run_explain(
         explanations=explained,
         stopped=stopped,
         seconds=time.monotonic() - started,
+        user_model=user_model,
     )
 
 
@@ -169,10 +211,11 @@ def _costs(
 
 def _for_user(
     lattice: Lattice, checker: AbstractChecker, foils: tuple[Foil, ...], user: str
-) -> AbstractionResult:
+) -> tuple[AbstractionResult, Level]:
     """𝕄_min for a user known to be at one level: the same exclusions, on a one-node lattice."""
     level = next((lv for lv in lattice.levels or () if lv.name == user), None)
     if level is None:
         known = ", ".join(lv.name for lv in lattice.levels or ()) or "none (use --lattice FILE)"
         raise OptionError(f"no expertise level '{user}'", None, f"levels: {known}")
-    return minimal_abstraction_set(Lattice(level.unknown, (level,)), checker, foils)
+    one_level = Lattice(level.unknown, (level,))
+    return minimal_abstraction_set(one_level, checker, foils, user), level

@@ -10,18 +10,72 @@ from helm_cli.loading.build import DomainBuilder, Locator, build_problem
 from helm_cli.loading.parse import parse_domain_text, parse_problem_text
 from helm_cli.loading.task import Domain, Task
 
+# the kind of file → (what starts a comment, the hint for bytes that are not UTF-8)
+_TEXT_KINDS: dict[str, tuple[str, str]] = {
+    "PDDL": (
+        ";",
+        "PDDL is read as UTF-8 (ASCII is fine); other bytes may only appear in ';' comments",
+    ),
+    "plan": (
+        ";",
+        "a plan file is UTF-8 text, one (action arg ...) per line; other bytes may only appear "
+        "in ';' comments",
+    ),
+    "manifest": ("", "a manifest is UTF-8 JSON, one object per line; save it as UTF-8"),
+    "lattice": ("#", "a lattice file is UTF-8 TOML; other bytes may only appear in '#' comments"),
+    "costs": ("#", "a cost file is UTF-8 TOML or YAML; save it as UTF-8"),
+    "predicates": ("#;", "a predicate list is UTF-8 text, one predicate name per line"),
+}
 
-def read_text(path: str | Path) -> str:
+
+def read_text(path: str | Path, kind: str = "PDDL") -> str:
+    """A text file as ``kind`` (PDDL, plan, manifest, lattice, costs, predicates) is read.
+
+    Bytes that are not UTF-8 are reported by line and column, unless they sit in a comment
+    (where editors in other encodings often leave them): there they are replaced and ignored.
+    """
+    file = str(path)
     try:
-        return Path(path).read_text(encoding="utf-8")
+        data = Path(path).read_bytes()
     except FileNotFoundError:
-        raise HelmError("no such file", SourceLocation(str(path)), "check the path") from None
-    except UnicodeDecodeError as exc:
+        raise HelmError("no such file", SourceLocation(file), "check the path") from None
+    except IsADirectoryError:
         raise HelmError(
-            f"not UTF-8 text (byte {exc.start})", SourceLocation(str(path)), "is this a PDDL file?"
+            "is a folder, not a file", SourceLocation(file), "give the path of a file in it"
         ) from None
     except OSError as exc:
-        raise HelmError(exc.strerror or "cannot read", SourceLocation(str(path))) from None
+        raise HelmError(
+            exc.strerror or "cannot read", SourceLocation(file), "check the file's permissions"
+        ) from None
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError:
+        return _decode_with_comments(data, file, kind)
+
+
+def _decode_with_comments(data: bytes, file: str, kind: str) -> str:
+    comments, hint = _TEXT_KINDS.get(kind, _TEXT_KINDS["PDDL"])
+    out: list[str] = []
+    for number, line in enumerate(data.split(b"\n"), start=1):
+        try:
+            out.append(line.decode("utf-8"))
+            continue
+        except UnicodeDecodeError as exc:
+            bad = exc.start
+        # comment characters are ASCII, so a byte search cannot hit the middle of a character
+        starts = [i for i in (line.find(c.encode()) for c in comments) if i >= 0]
+        comment = min(starts) if starts else -1
+        if 0 <= comment < bad:
+            code = line[:comment].decode("utf-8")  # valid: the first bad byte comes later
+            out.append(code + line[comment:].decode("utf-8", errors="replace"))
+            continue
+        column = len(line[:bad].decode("utf-8")) + 1
+        raise HelmError(
+            f"byte 0x{line[bad]:02x} is not UTF-8 text",
+            SourceLocation(file, number, column),
+            hint,
+        )
+    return "\n".join(out)
 
 
 def _prepare(

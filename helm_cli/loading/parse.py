@@ -14,7 +14,7 @@ import re
 import sys
 from typing import Any
 
-from helm_cli.errors import PDDLSemanticError, PDDLSyntaxError, SourceLocation
+from helm_cli.errors import PDDLSemanticError, PDDLSyntaxError, SourceLocation, excerpt
 from helm_cli.loading import sexpr
 
 _QUOTED = re.compile(r"'([^'\s]+)'")
@@ -91,7 +91,7 @@ def _syntax_error(exc: Any, text: str, file: str, terminals: dict[str, str]) -> 
         return _end_of_file(text, file, counted)
     line, column = int(exc.line), int(exc.column)
     symbol = sexpr.token_at(text, line, column)
-    found = symbol.text if symbol else _found_text(exc, text)
+    found = excerpt(symbol.text if symbol else _found_text(exc, text))
     if symbol is not None:
         line, column = symbol.line, symbol.column
     location = SourceLocation(file, line, column)

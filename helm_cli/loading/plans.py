@@ -12,7 +12,7 @@ import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from helm_cli.errors import PDDLSemanticError, PlanFormatError, SourceLocation
+from helm_cli.errors import PDDLSemanticError, PlanFormatError, SourceLocation, excerpt
 from helm_cli.loading.load import read_text
 from helm_cli.loading.task import ActionSchema, Task, atom_text
 
@@ -61,7 +61,7 @@ def parse_plan_text(text: str, file: str) -> Plan:
         if match is None:
             column = len(code) - len(code.lstrip()) + 1
             raise PlanFormatError(
-                f"expected a plan step '(action arg ...)', found {code.strip()!r}",
+                f"expected a plan step '(action arg ...)', found {excerpt(code.strip())!r}",
                 SourceLocation(file, number, column),
                 "one ground action per line in parentheses; ';' starts a comment",
             )
@@ -81,7 +81,7 @@ def parse_plan_text(text: str, file: str) -> Plan:
 
 
 def read_plan(path: str | Path) -> Plan:
-    return parse_plan_text(read_text(path), str(path))
+    return parse_plan_text(read_text(path, "plan"), str(path))
 
 
 def check_plan(task: Task, plan: Plan) -> None:

@@ -32,7 +32,11 @@ _UNSUPPORTED_HEADS: dict[str, tuple[str, str]] = {
     "or": (":disjunctive-preconditions", _ADL_HINT),
     "imply": (":disjunctive-preconditions", _ADL_HINT),
     "when": (":conditional-effects", _ADL_HINT),
-    "oneof": (":non-deterministic", "helm-cli handles deterministic actions only"),
+    "oneof": (
+        ":non-deterministic",
+        "helm-cli validates deterministic domains only; for an abstract model to validate "
+        "against, write it with 'helm-cli abstract ... --semantics strict' (noop writes FOND)",
+    ),
     "<": (":numeric-fluents", _NUMERIC_HINT),
     ">": (":numeric-fluents", _NUMERIC_HINT),
     "<=": (":numeric-fluents", _NUMERIC_HINT),

@@ -9,7 +9,7 @@ from rich.text import Text
 
 from helm_cli.abstraction.consistency import FoilStatus
 from helm_cli.explain.request import ExplainReport
-from helm_cli.render import number
+from helm_cli.render import LIMIT, listing, node_label, number, short_name
 from helm_cli.render.validation import validation_json
 
 SCHEMA = "helm-cli/explain/1"
@@ -62,6 +62,8 @@ def explain_json(report: ExplainReport) -> dict[str, Any]:
         "minimal_abstraction_set": [
             {"name": name, "unknown": list(unknown)} for name, unknown in report.models
         ],
+        "user": report.request.user,
+        "warnings": list(report.abstraction.warnings),
         "method": report.request.method,
         "heuristic": report.request.heuristic or None,
         "optimal": bool(search and search.optimal),
@@ -73,8 +75,31 @@ def explain_json(report: ExplainReport) -> dict[str, Any]:
     }
 
 
-def explain_text(report: ExplainReport) -> RenderableType:
+def _models_line(report: ExplainReport, verbose: bool, code: bool = False) -> str:
+    known_all = report.predicates
+    labels = []
+    for name, unknown in report.models:
+        shown = [f"`{p}`" for p in unknown] if code else list(unknown)
+        known = [p for p in known_all if p not in unknown]
+        labels.append(node_label(name, shown, known, verbose))
+    if report.user_model is not None:
+        name, unknown = report.user_model
+        shown = [f"`{p}`" for p in unknown] if code else list(unknown)
+        return f"the user's model (--user): {node_label(name, shown, (), verbose)}"
+    what = "minimal abstraction set 𝕄_min (the most abstract user models that fit the foils)"
+    return f"{what}: {listing(labels, verbose, 'models') or 'empty'}"
+
+
+def _why(steps: tuple[str, ...], verbose: bool) -> tuple[list[str], int]:
+    if verbose or len(steps) <= LIMIT:
+        return list(steps), 0
+    return list(steps[:LIMIT]), len(steps) - LIMIT
+
+
+def explain_text(report: ExplainReport, verbose: bool = False) -> RenderableType:
     parts: list[RenderableType] = []
+    for warning in report.abstraction.warnings:
+        parts.append(Text(f"warning: {warning}", style="yellow"))
     if report.plan is not None:
         parts.append(
             Text(
@@ -113,20 +138,20 @@ def explain_text(report: ExplainReport) -> RenderableType:
         for f in e.failures:
             parts.append(
                 Text(
-                    f"  {f.foil} now fails for {f.model}:",
+                    f"  {f.foil} now fails for {short_name(f.model)}:",
                     style="green" if f.verdict.value == "invalid" else "red",
                 )
             )
-            for step in f.blocked_steps:
+            shown, more = _why(f.blocked_steps, verbose)
+            for step in shown:
                 parts.append(Text(f"    {step}"))
+            if more:
+                parts.append(Text(f"    ... and {more} more blocked steps (--verbose lists them)"))
             for goal in f.unreachable_goals:
                 parts.append(Text(f"    goal {goal} cannot be reached"))
             if not f.blocked_steps and not f.unreachable_goals:
                 parts.append(Text(f"    {f.reason}"))
-    models = "; ".join(
-        f"{name} (unknown: {', '.join(unknown) or 'nothing'})" for name, unknown in report.models
-    )
-    parts.append(Text(f"\nminimal abstraction set: {models or 'empty'}"))
+    parts.append(Text(f"\n{_models_line(report, verbose)}"))
     if report.search is not None:
         s = report.search
         proof = "optimal (proven)" if s.optimal else "not proven optimal"
@@ -138,8 +163,11 @@ def explain_text(report: ExplainReport) -> RenderableType:
     return Group(*parts)
 
 
-def explain_markdown(report: ExplainReport) -> str:
+def explain_markdown(report: ExplainReport, verbose: bool = False) -> str:
     lines = [f"# Explanations for `{report.request.problem}`", ""]
+    lines += [f"> warning: {w}" for w in report.abstraction.warnings]
+    if report.abstraction.warnings:
+        lines.append("")
     for rank, e in enumerate(report.explanations, start=1):
         ex = e.explanation
         lines += [
@@ -150,16 +178,14 @@ def explain_markdown(report: ExplainReport) -> str:
         lines += [f"- `{u.name}`: {u.sentence()}" for u in e.updates]
         lines.append("")
         for f in e.failures:
+            shown, more = _why(f.blocked_steps, verbose)
+            if more:
+                shown.append(f"and {more} more blocked steps (--verbose lists them)")
             why = (
-                "; ".join(
-                    [
-                        *f.blocked_steps,
-                        *(f"goal {g} cannot be reached" for g in f.unreachable_goals),
-                    ]
-                )
+                "; ".join([*shown, *(f"goal {g} cannot be reached" for g in f.unreachable_goals)])
                 or f.reason
             )
-            lines.append(f"- **{f.foil}** now fails for {f.model}: {why}")
+            lines.append(f"- **{f.foil}** now fails for {short_name(f.model)}: {why}")
         lines.append("")
     excluded_foils = [f for f in report.abstraction.foils if f.status is not FoilStatus.CONSIDERED]
     if excluded_foils:
@@ -168,11 +194,8 @@ def explain_markdown(report: ExplainReport) -> str:
             + [f"- `{f.foil}`: {f.status.value}: {f.reason}" for f in excluded_foils]
             + [""]
         )
-    models = "; ".join(
-        f"{name} (unknown: {', '.join(f'`{p}`' for p in unknown) or 'nothing'})"
-        for name, unknown in report.models
-    )
-    lines += [f"Minimal abstraction set: {models or 'empty'}.", ""]
+    line = _models_line(report, verbose, code=True)
+    lines += [line[:1].upper() + line[1:] + ".", ""]
     if report.search:
         lines.append(
             f"Method `{report.search.method}`, "

@@ -10,6 +10,7 @@ from rich.text import Text
 
 from helm_cli.abstraction.consistency import FoilStatus
 from helm_cli.abstraction.report import LIST_LIMIT, LatticeReport
+from helm_cli.render import listing, node_label, short_name
 from helm_cli.semantics.abstract import Verdict
 
 _STYLE = {Verdict.VALID: "green", Verdict.INVALID: "red", Verdict.UNDECIDED: "yellow"}
@@ -63,10 +64,11 @@ def lattice_json(report: LatticeReport) -> dict[str, Any]:
             for n in report.result.minimal
         ]
         doc["note"] = report.result.note
+        doc["warnings"] = list(report.result.warnings)
     return doc
 
 
-def lattice_text(report: LatticeReport) -> RenderableType:
+def lattice_text(report: LatticeReport, verbose: bool = False) -> RenderableType:
     parts: list[RenderableType] = []
     roles = Table(title=f"ℙ: {len(report.roles)} abstractable predicates", title_justify="left")
     for column in ("predicate", "role", "precondition of", "added by", "deleted by", "goal"):
@@ -97,18 +99,18 @@ def lattice_text(report: LatticeReport) -> RenderableType:
     parts.append(line)
     for warning in lattice.warnings:
         parts.append(Text(f"warning: {warning}", style="yellow"))
-    if report.nodes:
-        for node in report.nodes:
-            dropped = ", ".join(report.dropped(node))
-            knows = (
-                f"does not know {dropped}" if dropped else "knows everything (the robot's model)"
-            )
-            parts.append(Text(f"  {report.node_name(node)}: {knows}"))
+    for node in report.nodes:
+        parts.append(Text(f"  {node_text(report, node, verbose)}"))
     if report.result is not None:
+        for warning in report.result.warnings:
+            parts.append(Text(f"warning: {warning}", style="yellow"))
         parts.append(Text("\nfoils:"))
         for f in report.result.foils:
             style = "bold" if f.status is FoilStatus.CONSIDERED else "yellow"
-            detail = f" ({f.reason})" if f.reason else ""
+            if f.status is FoilStatus.CONSIDERED:
+                detail = f" (fails in the robot's model: {f.reason})" if f.reason else ""
+            else:
+                detail = f" ({f.reason})" if f.reason else ""
             parts.append(Text(f"  {f.foil}: {f.status.value}{detail}", style=style))
         table = Table(title="\nvalidity of each foil in each node", title_justify="left")
         table.add_column("node")
@@ -120,30 +122,35 @@ def lattice_text(report: LatticeReport) -> RenderableType:
                 *(Text(c.verdict.value, style=_STYLE[c.verdict]) for c in row),
             )
         parts.append(table)
-        minimal = report.result.minimal
-        names = "; ".join(_node_label(report, n) for n in minimal) if minimal else "empty"
-        parts.append(Text(f"minimal abstraction set 𝕄_min: {names}", style="bold"))
+        minimal = [node_text(report, n, verbose) for n in report.result.minimal]
+        names = listing(minimal, verbose, "models") if minimal else "empty"
+        parts.append(
+            Text(
+                "minimal abstraction set 𝕄_min (the most abstract user models that fit the "
+                f"foils): {names}",
+                style="bold",
+            )
+        )
         if report.result.note:
             parts.append(Text(f"  ({report.result.note})"))
-        for node, row in zip(report.table_nodes, report.table, strict=True):
-            for foil, check in zip(report.foils, row, strict=True):
-                if node == 0 and check.verdict is Verdict.INVALID:
-                    parts.append(Text(f"  {foil} fails in the robot's model: {check.reason}"))
     return Group(*parts)
 
 
+def node_text(report: LatticeReport, node: int, verbose: bool = False) -> str:
+    """A node with what it does not know (the listing and 𝕄_min)."""
+    known = report.compiled.predicate_names(report.lattice.top & ~node)
+    return node_label(report.node_name(node), report.dropped(node), known, verbose)
+
+
 def _node_label(report: LatticeReport, node: int) -> str:
-    if not report.lattice.complete:
-        return report.node_name(node)
-    top = report.lattice.top
-    if node == 0:
-        return "robot (knows all)"
-    if node == top:
-        return "top (knows none of ℙ)"
-    known = report.compiled.predicate_names(top & ~node)
-    if len(known) <= len(report.dropped(node)):
-        return "top, knows " + ", ".join(known)
-    return "unknown: " + ", ".join(report.dropped(node))
+    """A node in the table and the DOT graph: short, and the same name as everywhere else (a
+    level's unknown predicates are listed once, above the table)."""
+    name = report.node_name(node)
+    if report.lattice.complete:
+        return node_text(report, node)
+    if not node:
+        return short_name(name) if name == "robot" else f"{name} (the robot's model)"
+    return name
 
 
 def lattice_dot(report: LatticeReport) -> str:

@@ -57,10 +57,10 @@ def validation_text(result: ValidationResult) -> Text:
     if result.semantics.value == "strict" and result.first_failure is not None:
         f = result.first_failure
         text.append(f"  step {f.step} {f.action} fails: unmet precondition ", style="red")
-        text.append(" ".join(f.unmet) + "\n")
+        text.append(", ".join(f.unmet) + "\n")
     for f in result.noop_steps:
         text.append(f"  step {f.step} {f.action} is a no-op: unmet precondition ", style="yellow")
-        text.append(" ".join(f.unmet) + "\n")
+        text.append(", ".join(f.unmet) + "\n")
     for goal in result.unmet_goals:
         text.append("  goal not reached: ", style="red")
         text.append(goal + "\n")

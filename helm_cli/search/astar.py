@@ -13,6 +13,7 @@ from __future__ import annotations
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import replace
 
+from helm_cli.search import greedy
 from helm_cli.search.problem import ExplanationProblem, Pair, SearchResult, SearchStatus
 from helm_cli.search.tree import INFINITE, best_first
 
@@ -75,7 +76,14 @@ HEURISTICS: Mapping[str, Callable[[ExplanationProblem, int, int, Sequence[Pair]]
 
 
 def search(problem: ExplanationProblem, k: int = 1, heuristic: str = "hitting-set") -> SearchResult:
-    result = best_first(problem, k, HEURISTICS[heuristic or "hitting-set"], "astar")
+    result = best_first(
+        problem,
+        k,
+        HEURISTICS[heuristic or "hitting-set"],
+        "astar",
+        incumbent=greedy.incumbent(problem),
+        admissible=heuristic != "paper",
+    )
     if heuristic == "paper" and result.optimal:
         return replace(
             result,

@@ -70,5 +70,18 @@ def search(problem: ExplanationProblem, k: int = 1, heuristic: str = "") -> Sear
         if problem.explains(chosen & ~(1 << b)):
             chosen &= ~(1 << b)
     assert problem.explains(chosen), "greedy must verify its result"
+    problem.record(chosen)
     note = "greedy: not proven optimal" + ("; -k is ignored by greedy" if k > 1 else "")
     return problem.result("greedy", [chosen], False, 0.0, rounds, note)
+
+
+def incumbent(problem: ExplanationProblem) -> int | None:
+    """Greedy's explanation, the starting incumbent of ``blind`` and ``astar``: a search stopped
+    by its timeout returns it rather than every relevant predicate. None when greedy itself was
+    stopped (or a check was undecided)."""
+    if problem.should_stop():
+        return None
+    result = search(problem)
+    if problem.should_stop() or problem.undecided or not result.explanations:
+        return None
+    return result.explanations[0].mask

@@ -75,6 +75,7 @@ def search(problem: ExplanationProblem, k: int = 1, heuristic: str = "") -> Sear
             survivor = problem.first_unrefuted(hitting)
             if survivor is None:
                 found.append(hitting)
+                problem.record(hitting)
                 solver.add_clause([-var[b] for b in problem.candidate_bits if hitting >> b & 1])
                 continue
             core = _grow(problem, survivor, hitting)

@@ -72,6 +72,7 @@ class ExplanationProblem:
     started: float = field(default_factory=time.monotonic)
     stop_requested: bool = False
     undecided: str = ""
+    best_cost: float | None = None  # the cheapest explanation found so far (progress display)
     _cache: dict[tuple[int, int], bool] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
@@ -92,6 +93,7 @@ class ExplanationProblem:
     def should_stop(self) -> bool:
         if self.stop_requested:
             return True
+        # seconds here; the command line's --timeout 0 ("no limit") arrives as None
         return self.timeout is not None and time.monotonic() - self.started > self.timeout
 
     def request_stop(self) -> None:
@@ -141,11 +143,28 @@ class ExplanationProblem:
         """Revealing every relevant predicate: always an explanation (see module docstring)."""
         return self.candidates
 
+    def record(self, mask: int) -> None:
+        """An explanation was found: the progress display shows the best cost so far."""
+        cost = self.cost(mask)
+        if self.best_cost is None or cost < self.best_cost:
+            self.best_cost = cost
+
     def unfinished(
-        self, method: str, found: Sequence[int], lower_bound: float, expanded: int, message: str
+        self,
+        method: str,
+        found: Sequence[int],
+        lower_bound: float,
+        expanded: int,
+        message: str,
+        incumbent: int | None = None,
+        source: str = "",
     ) -> SearchResult:
-        """The result of a search that stopped early: what it found, else the incumbent."""
-        if not found:
+        """The result of a search that stopped early: what it found, else its incumbent (given,
+        e.g. greedy's explanation, from ``source``), else every relevant predicate."""
+        if not found and incumbent is not None:
+            found = [incumbent]
+            message += f"; returning {source or 'the best explanation found'}"
+        elif not found:
             found = [self.incumbent()]
             message += "; returning the set of every relevant predicate"
         return self.result(method, found, False, lower_bound, expanded, message)

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import heapq
 from collections.abc import Callable, Sequence
+from dataclasses import replace
 
 from helm_cli.compiling.compiled import bits
 from helm_cli.search.problem import ExplanationProblem, Pair, SearchResult, is_superset_of_any
@@ -23,6 +24,7 @@ from helm_cli.search.problem import ExplanationProblem, Pair, SearchResult, is_s
 Heuristic = Callable[[ExplanationProblem, int, int, Sequence[Pair]], float]
 INFINITE = float("inf")
 MAX_FRONTIER = 2_000_000
+IHS_SUGGESTION = "; --method ihs (the default) is exact too and usually far faster"
 
 
 def _pairs(problem: ExplanationProblem, mask: int) -> list[Pair]:
@@ -35,7 +37,12 @@ def best_first(
     heuristic: Heuristic,
     method: str,
     max_frontier: int = MAX_FRONTIER,
+    incumbent: int | None = None,
+    admissible: bool = True,
 ) -> SearchResult:
+    """``incumbent`` (greedy's explanation) is what a stopped search returns when it found
+    nothing yet; with ``k == 1`` its cost also prunes nodes that cannot beat it (``f`` above it
+    with an admissible heuristic, ``g`` above it otherwise), which keeps every optimum."""
     bits = problem.candidate_bits
     index = {pair: i for i, pair in enumerate(problem.pairs)}
     found: list[int] = []
@@ -48,6 +55,7 @@ def best_first(
         (h0, 0.0, 0, 0, 0, -1, root_mask)
     ]
     expanded = 0
+    upper = problem.cost(incumbent) if incumbent is not None and k == 1 else INFINITE
     lower = h0  # with an admissible heuristic: a lower bound on the optimum
     while frontier:
         if problem.should_stop() or len(frontier) > max_frontier:
@@ -55,11 +63,15 @@ def best_first(
             if len(frontier) > max_frontier:  # a resource limit, reported like a timeout
                 message = f"frontier exceeded {max_frontier:,} nodes; stopped unproven"
                 problem.request_stop()
-            return problem.unfinished(method, found, lower, expanded, message)
+            result = problem.unfinished(
+                method, found, lower, expanded, message, incumbent, "greedy's explanation"
+            )
+            return replace(result, message=result.message + IHS_SUGGESTION)
         f, g, size, _, mask, last, unrefuted = heapq.heappop(frontier)
         if not unrefuted:
             if not is_superset_of_any(mask, found):
                 found.append(mask)
+                problem.record(mask)
                 lower = problem.cost(found[0])
                 if len(found) >= k:
                     return problem.result(method, found, True, lower, expanded)
@@ -80,6 +92,8 @@ def best_first(
             if h == INFINITE:
                 continue
             cost = g + problem.costs[bit]
+            if cost + (h if admissible else 0.0) > upper:
+                continue
             counter += 1
             child_mask = sum(1 << index[p] for p in child_pairs)
             heapq.heappush(

@@ -147,7 +147,7 @@ class AbstractChecker:
                 )
                 return (
                     state,
-                    f"step {index} {s.action.text()} fails: {' '.join(unmet)} does not hold",
+                    f"step {index} {s.action.text()} fails: {', '.join(unmet)} does not hold",
                 )
             state = (state & ~s.delete) | s.add
         return state, ""
@@ -166,7 +166,7 @@ class AbstractChecker:
         if not (missing or present):
             return ""
         goals = self.compiled.texts(missing) + [f"(not {t})" for t in self.compiled.texts(present)]
-        return f"goal {' '.join(goals)} cannot be reached"
+        return f"goal {', '.join(goals)} cannot be reached"
 
     # noop: three-valued, witness, SAT -----------------------------------------
     def three_valued(
@@ -217,7 +217,7 @@ class AbstractChecker:
         why = c.texts(forced.false_pos) + [f"(not {t})" for t in c.texts(forced.true_neg)]
         why += c.unmet_equalities(forced.projected.action)
         step = f"step {forced.step} {forced.projected.action.text()}"
-        return f"{step} cannot apply, {' '.join(why)} being false"
+        return f"{step} cannot apply, {', '.join(why)} being false"
 
     def _noop(self, steps: list[ProjectedStep], init: int, gp: int, gn: int) -> ModelCheck:
         true, false, forced = self.three_valued(steps, init)

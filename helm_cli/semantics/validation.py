@@ -37,7 +37,7 @@ class StepFailure:
     unmet: tuple[str, ...]
 
     def describe(self) -> str:
-        return f"step {self.step} {self.action}: precondition {' '.join(self.unmet)} does not hold"
+        return f"step {self.step} {self.action}: precondition {', '.join(self.unmet)} does not hold"
 
 
 @dataclass(frozen=True)
@@ -64,7 +64,7 @@ class ValidationResult:
             return self.first_failure.describe()
         parts = []
         if self.unmet_goals:
-            parts.append(f"goal {' '.join(self.unmet_goals)} not reached")
+            parts.append(f"goal {', '.join(self.unmet_goals)} not reached")
         if self.first_failure is not None:
             parts.append(f"first no-op: {self.first_failure.describe()}")
         return "; ".join(parts)
