@@ -200,9 +200,10 @@ def test_counterexample_strict_enumerates_both_singletons() -> None:
 
 
 @pytest.mark.parametrize("method", METHODS)
-def test_timeout_zero_exits_3_with_the_incumbent(method: str) -> None:
+def test_tiny_timeout_exits_3_with_the_incumbent(method: str) -> None:
+    # --timeout 0 means no limit (like --conflict-budget 0): the smallest positive one stops
     doc = explain_json(
-        *COUNTER, "--abstract", "p1,p2", "--method", method, "--timeout", "0", code=3
+        *COUNTER, "--abstract", "p1,p2", "--method", method, "--timeout", "1e-9", code=3
     )
     assert doc["optimal"] is False
     assert doc["stopped"] is True
@@ -420,7 +421,7 @@ def test_user_level_operator() -> None:
     assert doc["explanations"][0]["cost"] == 3
     assert [f["foil"] for f in doc["explanations"][0]["foils"]] == [DEMO[2]]
     assert [(f["foil"], f["status"]) for f in doc["excluded_foils"]] == [
-        (DEMO[3], "valid-in-no-node")
+        (DEMO[3], "invalid-for-user")  # the operator already sees it fail
     ]
 
 
@@ -428,7 +429,8 @@ def test_user_level_who_already_knows_exits_1() -> None:
     # storage-naive knows the battery rule: the direct foil already fails for them
     doc = explain_json(*DEMO[:3], "--lattice", DEMO_LATTICE, "--user", "storage-naive", code=1)
     assert doc["explanations"] == []
-    assert [f["status"] for f in doc["excluded_foils"]] == ["valid-in-no-node"]
+    assert [f["status"] for f in doc["excluded_foils"]] == ["invalid-for-user"]
+    assert doc["excluded_foils"][0]["reason"].startswith("already fails for storage-naive")
 
 
 # output formats ------------------------------------------------------------------------------

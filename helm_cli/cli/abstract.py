@@ -18,8 +18,10 @@ from helm_cli.cli.common import (
     json_option,
     requires,
     semantics_option,
+    stderr,
     write_output,
 )
+from helm_cli.cli.progress import ProgressLine
 from helm_cli.compiling.compiled import CompiledTask
 from helm_cli.errors import OptionError, SourceLocation
 from helm_cli.loading.load import load_task
@@ -59,7 +61,9 @@ def abstract_command(
         )
     requires("--lattice", lattice_file, "--level NAME", level is not None)
     check_writable(out_dir, "folder", "--out")
-    task = load_task(domain, problem)
+    with ProgressLine(stderr()) as progress:
+        progress.phase(f"loading {domain} and {problem}")
+        task = load_task(domain, problem)
     if node is not None:
         hidden = check_names(task.domain, node.split(","))
         label = "node {" + ", ".join(hidden) + "}"

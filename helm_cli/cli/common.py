@@ -43,7 +43,7 @@ class ExitCode(IntEnum):
 
 
 PIPE_WIDTH = 160  # rich assumes 80 columns off a terminal; tables need more to stay readable
-MESSAGE_LIMIT = 400  # characters of one error or hint line; a 5 MB one-line file stays readable
+MESSAGE_LIMIT = 1000  # characters of one error or hint line; a 5 MB one-line file stays readable
 GENERIC_HINT = "run 'helm-cli COMMAND --help' for the options and arguments"
 
 

@@ -117,7 +117,6 @@ def explain_command(
     exclusive(("--json", as_json), ("--markdown", markdown))
     exclusive(("--costs", costs_file), ("--cost-model", cost_model))
     requires("--heuristic", heuristic, "--method astar", method == "astar")
-    requires("--user", user, "--lattice FILE", lattice_file is not None)
     request = ExplainRequest(
         domain=domain,
         problem=problem,

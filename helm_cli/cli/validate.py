@@ -11,8 +11,10 @@ from helm_cli.cli.common import (
     input_file,
     json_option,
     semantics_option,
+    stderr,
     stdout,
 )
+from helm_cli.cli.progress import ProgressLine
 from helm_cli.compiling.compiled import CompiledTask, compile_plan
 from helm_cli.loading.load import load_task
 from helm_cli.loading.plans import read_plan
@@ -31,13 +33,16 @@ def validate_command(
     domain: str, problem: str, plans: tuple[str, ...], semantics: str, as_json: bool
 ) -> int:
     """Validate plans: exit 0 when all are valid, 1 when some are not, 2 on bad input."""
-    compiled = CompiledTask(load_task(domain, problem))
     mode = Semantics(semantics)
     results = []
-    for path in plans:
-        plan = read_plan(path)
-        actions = compile_plan(compiled, plan)
-        results.append(validate(compiled, actions, mode, path, plan.declared_cost))
+    with ProgressLine(stderr()) as progress:
+        progress.phase(f"loading {domain} and {problem}")
+        compiled = CompiledTask(load_task(domain, problem))
+        for index, path in enumerate(plans, start=1):
+            progress.phase(f"validating {path} ({index} of {len(plans)})")
+            plan = read_plan(path)
+            actions = compile_plan(compiled, plan)
+            results.append(validate(compiled, actions, mode, path, plan.declared_cost))
     if as_json:
         emit_json(validations_json(results))
     else:

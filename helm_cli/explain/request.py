@@ -111,12 +111,6 @@ def run_explain(
             None,
             "add --method astar, or drop --heuristic",
         )
-    if request.method == "greedy" and request.k > 1:
-        raise OptionError(
-            "-k only applies to the exact methods; greedy finds one explanation",
-            None,
-            "use --method ihs (the default) with -k, or drop -k",
-        )
     if not request.foils:
         raise OptionError("no foil given", None, "pass at least one foil plan file")
     semantics = Semantics(request.semantics)

@@ -86,8 +86,7 @@ def _models_line(report: ExplainReport, verbose: bool, code: bool = False) -> st
         name, unknown = report.user_model
         shown = [f"`{p}`" for p in unknown] if code else list(unknown)
         return f"the user's model (--user): {node_label(name, shown, (), verbose)}"
-    what = "minimal abstraction set 𝕄_min (the most abstract user models that fit the foils)"
-    return f"{what}: {listing(labels, verbose, 'models') or 'empty'}"
+    return f"minimal abstraction set: {listing(labels, verbose, 'models') or 'empty'}"
 
 
 def _why(steps: tuple[str, ...], verbose: bool) -> tuple[list[str], int]:

@@ -124,13 +124,7 @@ def lattice_text(report: LatticeReport, verbose: bool = False) -> RenderableType
         parts.append(table)
         minimal = [node_text(report, n, verbose) for n in report.result.minimal]
         names = listing(minimal, verbose, "models") if minimal else "empty"
-        parts.append(
-            Text(
-                "minimal abstraction set 𝕄_min (the most abstract user models that fit the "
-                f"foils): {names}",
-                style="bold",
-            )
-        )
+        parts.append(Text(f"minimal abstraction set 𝕄_min: {names}", style="bold"))
         if report.result.note:
             parts.append(Text(f"  ({report.result.note})"))
     return Group(*parts)
@@ -161,7 +155,9 @@ def lattice_dot(report: LatticeReport) -> str:
     ids = {n: f"n{i}" for i, n in enumerate(nodes)}
     lines = ["digraph lattice {", "  rankdir=BT;", '  node [shape=box, fontname="Helvetica"];']
     for n in nodes:
-        label = _node_label(report, n).replace('"', "'")
+        # a custom lattice's nodes keep the names of its file (``robot`` for the bottom it adds)
+        name = _node_label(report, n) if lattice.complete else report.node_name(n)
+        label = name.replace('"', "'")
         style = ', style=filled, fillcolor="lightblue"' if n in minimal else ""
         lines.append(f'  {ids[n]} [label="{label}"{style}];')
     present = set(nodes)
