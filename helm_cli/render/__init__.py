@@ -49,6 +49,8 @@ def node_label(
     ``known`` (the rest of ℙ) lets a node of the complete lattice near its top read as
     "knows only x of ℙ", which is shorter and clearer than listing what it does not know.
     """
+    if name == TOP and unknown:
+        return f"top (knows none of ℙ: {listing(unknown, verbose, 'predicates')})"
     if name in (TOP, ROBOT):
         return short_name(name)
     if not unknown:

@@ -133,7 +133,9 @@ def lattice_text(report: LatticeReport, verbose: bool = False) -> RenderableType
 def node_text(report: LatticeReport, node: int, verbose: bool = False) -> str:
     """A node with what it does not know (the listing and 𝕄_min)."""
     known = report.compiled.predicate_names(report.lattice.top & ~node)
-    return node_label(report.node_name(node), report.dropped(node), known, verbose)
+    name = report.node_name(node)
+    unknown = [] if name == "top" else report.dropped(node)  # ℙ is the table above
+    return node_label(name, unknown, known, verbose)
 
 
 def _node_label(report: LatticeReport, node: int) -> str:
