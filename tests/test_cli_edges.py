@@ -138,7 +138,7 @@ def test_every_error_has_a_hint(tmp_path: Path, name: str) -> None:
 
 
 def test_batch_jobs_below_one_is_an_error(tmp_path: Path) -> None:
-    error, hint = check_error(run("batch", tmp_path / "m.jsonl", "--jobs", "0"))
+    error, _ = check_error(run("batch", tmp_path / "m.jsonl", "--jobs", "0"))
     assert "--jobs" in error and "0" in error
 
 
