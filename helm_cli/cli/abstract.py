@@ -18,7 +18,6 @@ from helm_cli.cli.common import (
     json_option,
     requires,
     semantics_option,
-    stderr,
     write_output,
 )
 from helm_cli.cli.progress import ProgressLine
@@ -61,7 +60,7 @@ def abstract_command(
         )
     requires("--lattice", lattice_file, "--level NAME", level is not None)
     check_writable(out_dir, "folder", "--out")
-    with ProgressLine(stderr()) as progress:
+    with ProgressLine() as progress:
         progress.phase(f"loading {domain} and {problem}")
         task = load_task(domain, problem)
     if node is not None:

@@ -17,7 +17,6 @@ from helm_cli.cli.common import (
     lattice_options,
     requires,
     semantics_option,
-    stderr,
     stdout,
     verbose_option,
 )
@@ -133,7 +132,7 @@ def explain_command(
         timeout=timeout,
         conflict_budget=conflict_budget,
     )
-    with interrupts() as ctrl_c, ProgressLine(stderr()) as progress:
+    with interrupts() as ctrl_c, ProgressLine() as progress:
         ctrl_c.on_first = progress.stop_requested
 
         def searching(problem: ExplanationProblem) -> None:

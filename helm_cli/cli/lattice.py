@@ -17,7 +17,6 @@ from helm_cli.cli.common import (
     json_option,
     lattice_options,
     semantics_option,
-    stderr,
     stdout,
     verbose_option,
     write_output,
@@ -63,7 +62,7 @@ def lattice_command(
     """
     if dot_file is not None:
         check_writable(dot_file, "file", "--dot")
-    with ProgressLine(stderr()) as progress:
+    with ProgressLine() as progress:
         progress.phase(f"loading {domain} and {problem}")
         compiled = CompiledTask(load_task(domain, problem))
         choice = LatticeChoice(abstract, abstract_file, abstract_random, seed, lattice_file)

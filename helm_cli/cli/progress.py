@@ -8,12 +8,11 @@ itself when the work ends. A search reports its checks and best cost through the
 
 from __future__ import annotations
 
+import sys
 import threading
 import time
 from types import TracebackType
 from typing import Any, Protocol
-
-from rich.console import Console
 
 from helm_cli.render import number
 
@@ -28,9 +27,11 @@ class Watched(Protocol):
 
 
 class ProgressLine:
-    def __init__(self, console: Console, enabled: bool | None = None, delay: float = 1.0) -> None:
-        self.console = console
-        self.enabled = console.is_terminal if enabled is None else enabled
+    """``with ProgressLine() as progress: progress.phase("loading ...")``; rich is imported only
+    when the line is actually shown (a terminal, and the work took ``delay`` seconds)."""
+
+    def __init__(self, enabled: bool | None = None, delay: float = 1.0) -> None:
+        self.enabled = _stderr_is_terminal() if enabled is None else enabled
         self.delay = delay
         self.started = time.monotonic()
         self.phase_text = "starting"
@@ -74,13 +75,15 @@ class ProgressLine:
         from rich.live import Live
         from rich.spinner import Spinner
 
+        from helm_cli.cli.common import stderr
+
         with self._lock:
             if self._timer is None:  # already closed
                 return
             self._spinner = Spinner("dots")
             self._live = Live(
                 get_renderable=self._render,
-                console=self.console,
+                console=stderr(),
                 transient=True,
                 refresh_per_second=4,
             )
@@ -106,3 +109,10 @@ class ProgressLine:
             if self._live is not None:
                 self._live.stop()
                 self._live = None
+
+
+def _stderr_is_terminal() -> bool:
+    try:
+        return sys.stderr.isatty()
+    except (AttributeError, ValueError):
+        return False

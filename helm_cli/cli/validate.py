@@ -11,7 +11,6 @@ from helm_cli.cli.common import (
     input_file,
     json_option,
     semantics_option,
-    stderr,
     stdout,
 )
 from helm_cli.cli.progress import ProgressLine
@@ -35,7 +34,7 @@ def validate_command(
     """Validate plans: exit 0 when all are valid, 1 when some are not, 2 on bad input."""
     mode = Semantics(semantics)
     results = []
-    with ProgressLine(stderr()) as progress:
+    with ProgressLine() as progress:
         progress.phase(f"loading {domain} and {problem}")
         compiled = CompiledTask(load_task(domain, problem))
         for index, path in enumerate(plans, start=1):

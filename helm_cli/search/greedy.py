@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from itertools import combinations
 
-from helm_cli.search.problem import ExplanationProblem, Pair, SearchResult
+from helm_cli.search.problem import ExplanationProblem, Pair, SearchResult, SearchStatus
 from helm_cli.search.tree import INFINITE
 
 
@@ -57,7 +57,20 @@ def search(problem: ExplanationProblem, k: int = 1, heuristic: str = "") -> Sear
     rounds = 0
     while pairs:
         if problem.should_stop():
-            return problem.unfinished("greedy", [], 0.0, rounds, "stopped before greedy finished")
+            # what greedy chose plus every predicate relevant to a pair still unrefuted: each such
+            # pair is refuted by its whole relevance set, and revealing more never undoes that
+            partial = chosen
+            for pair in pairs:
+                partial |= pair.relevant
+            problem.record(partial)
+            return problem.unfinished(
+                "greedy",
+                [partial],
+                0.0,
+                rounds,
+                "stopped before greedy finished; returning its choices so far plus every "
+                "predicate relevant to the foils it had not refuted yet",
+            )
         rounds += 1
         step = _best_single(problem, chosen, pairs) or _best_pair(problem, chosen, pairs)
         if step is None:  # no single or pair refutes anything: the first pair's relevance set
@@ -75,13 +88,15 @@ def search(problem: ExplanationProblem, k: int = 1, heuristic: str = "") -> Sear
     return problem.result("greedy", [chosen], False, 0.0, rounds, note)
 
 
-def incumbent(problem: ExplanationProblem) -> int | None:
-    """Greedy's explanation, the starting incumbent of ``blind`` and ``astar``: a search stopped
-    by its timeout returns it rather than every relevant predicate. None when greedy itself was
-    stopped (or a check was undecided)."""
-    if problem.should_stop():
-        return None
+def incumbent(problem: ExplanationProblem) -> tuple[int, str] | None:
+    """Greedy's explanation and how to call it: the starting incumbent of ``blind`` and
+    ``astar``, so that a search stopped by its timeout returns it rather than every relevant
+    predicate. Greedy runs under the same timeout; stopped, its partial choice (completed by the
+    relevant predicates of what it had not refuted) is still an explanation. None when a check
+    was undecided."""
     result = search(problem)
-    if problem.should_stop() or problem.undecided or not result.explanations:
+    if problem.undecided or not result.explanations:
         return None
-    return result.explanations[0].mask
+    finished = result.status is SearchStatus.FEASIBLE and not problem.should_stop()
+    name = "greedy's explanation" if finished else "greedy's unfinished explanation"
+    return result.explanations[0].mask, name

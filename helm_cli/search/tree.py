@@ -37,12 +37,12 @@ def best_first(
     heuristic: Heuristic,
     method: str,
     max_frontier: int = MAX_FRONTIER,
-    incumbent: int | None = None,
+    incumbent: tuple[int, str] | None = None,
     admissible: bool = True,
 ) -> SearchResult:
-    """``incumbent`` (greedy's explanation) is what a stopped search returns when it found
-    nothing yet; with ``k == 1`` its cost also prunes nodes that cannot beat it (``f`` above it
-    with an admissible heuristic, ``g`` above it otherwise), which keeps every optimum."""
+    """``incumbent`` (greedy's explanation, and what to call it) is what a stopped search returns
+    when it found nothing yet; with ``k == 1`` its cost also prunes nodes that cannot beat it
+    (``f`` above it with an admissible heuristic, ``g`` otherwise), which keeps every optimum."""
     bits = problem.candidate_bits
     index = {pair: i for i, pair in enumerate(problem.pairs)}
     found: list[int] = []
@@ -55,7 +55,8 @@ def best_first(
         (h0, 0.0, 0, 0, 0, -1, root_mask)
     ]
     expanded = 0
-    upper = problem.cost(incumbent) if incumbent is not None and k == 1 else INFINITE
+    start, source = incumbent if incumbent is not None else (None, "")
+    upper = problem.cost(start) if start is not None and k == 1 else INFINITE
     lower = h0  # with an admissible heuristic: a lower bound on the optimum
     while frontier:
         if problem.should_stop() or len(frontier) > max_frontier:
@@ -63,9 +64,7 @@ def best_first(
             if len(frontier) > max_frontier:  # a resource limit, reported like a timeout
                 message = f"frontier exceeded {max_frontier:,} nodes; stopped unproven"
                 problem.request_stop()
-            result = problem.unfinished(
-                method, found, lower, expanded, message, incumbent, "greedy's explanation"
-            )
+            result = problem.unfinished(method, found, lower, expanded, message, start, source)
             return replace(result, message=result.message + IHS_SUGGESTION)
         f, g, size, _, mask, last, unrefuted = heapq.heappop(frontier)
         if not unrefuted:
