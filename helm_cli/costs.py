@@ -144,7 +144,7 @@ def read_cost_file(path: str | Path, task: Task, predicates: Sequence[str]) -> d
             raise OptionError(
                 f"cost of '{key}' must be a finite non-negative number, got {value!r}",
                 where,
-                None,
+                f"e.g. {key} = 1.5 (0 makes revealing it free)",
             )
         if name in costs:
             costs[name] = float(value)

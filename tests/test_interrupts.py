@@ -13,6 +13,7 @@ from __future__ import annotations
 import errno
 import json
 import os
+import re
 import time
 from pathlib import Path
 
@@ -147,6 +148,10 @@ def test_ctrl_c_during_search_returns_greedys_explanation(tmp_path: Path, method
         terminal.kill()
     assert code == 3, shown
     assert "Traceback" not in shown
+    # the progress line: what is done, elapsed time, checks so far, best cost found
+    line = re.search(r"searching \(\w+\) · \d+\.\d s · [\d,]+ checks · best cost (\d+)", shown)
+    assert line is not None, shown
+    assert int(line[1]) == 5 + 2 * N  # greedy's, found before the search proper started
     doc = json.loads(out)  # stdout holds the JSON document only, progress went to the terminal
     assert doc["stopped"] is True and doc["optimal"] is False
     [best] = doc["explanations"]

@@ -111,7 +111,9 @@ def choose_abstractable(
     given = [x for x in (names, file, fraction) if x is not None]
     if len(given) > 1:
         raise OptionError(
-            "give at most one of --abstract, --abstract-file, --abstract-random", None, None
+            "give at most one of --abstract, --abstract-file, --abstract-random",
+            None,
+            "each of them chooses ℙ; without any, ℙ is every predicate of the domain",
         )
     if names is not None:
         chosen = check_names(domain, names.split(","))
