@@ -11,15 +11,14 @@ from helm_cli.abstraction.predicates import check_names
 from helm_cli.abstraction.writer import write_abstract
 from helm_cli.cli.common import (
     ExitCode,
-    check_writable,
     emit_json,
     handle_errors,
     input_file,
     json_option,
     requires,
     semantics_option,
-    write_output,
 )
+from helm_cli.cli.outputs import check_writable, write_output
 from helm_cli.cli.progress import ProgressLine
 from helm_cli.compiling.compiled import CompiledTask
 from helm_cli.errors import OptionError, SourceLocation

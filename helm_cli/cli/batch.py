@@ -18,8 +18,9 @@ import click
 from rich.progress import Progress
 
 from helm_cli.abstraction.setup import LatticeChoice
-from helm_cli.cli.common import ExitCode, check_writable, handle_errors, input_file, stderr
+from helm_cli.cli.common import ExitCode, handle_errors, input_file, stderr
 from helm_cli.cli.explain import exit_code
+from helm_cli.cli.outputs import check_writable
 from helm_cli.errors import HelmError, OptionError, SourceLocation
 from helm_cli.explain.request import ExplainRequest, run_explain
 from helm_cli.loading.load import read_text

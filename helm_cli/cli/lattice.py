@@ -9,7 +9,6 @@ from helm_cli.abstraction.report import lattice_report
 from helm_cli.abstraction.setup import LatticeChoice, build_lattice, load_foils
 from helm_cli.cli.common import (
     ExitCode,
-    check_writable,
     conflict_budget_option,
     emit_json,
     handle_errors,
@@ -19,8 +18,8 @@ from helm_cli.cli.common import (
     semantics_option,
     stdout,
     verbose_option,
-    write_output,
 )
+from helm_cli.cli.outputs import check_writable, write_output
 from helm_cli.cli.progress import ProgressLine
 from helm_cli.compiling.compiled import CompiledTask
 from helm_cli.loading.load import load_task
