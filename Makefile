@@ -16,9 +16,10 @@ $(VENV)/.base: pyproject.toml | $(BIN)/python
 	$(BIN)/python -m pip install -q -e .
 	touch $@
 
-# test extras: pytest, hypothesis, pytest-benchmark, mypy, ruff
+# test extras: pytest, hypothesis, pytest-benchmark, mypy, ruff; and the planners (the plan and
+# foils tests run Fast Downward, in separate processes; they skip when it is absent)
 $(VENV)/.test: pyproject.toml | $(BIN)/python
-	$(BIN)/python -m pip install -q -e '.[test]'
+	$(BIN)/python -m pip install -q -e '.[test,planners]'
 	touch $@ $(VENV)/.base
 
 # dev extras: test extras plus the optional GPL planners (separate processes, via unified-planning)
@@ -27,8 +28,7 @@ install: pyproject.toml | $(BIN)/python
 	touch $(VENV)/.test $(VENV)/.base
 
 demo: $(VENV)/.base
-	$(BIN)/helm-cli validate domains/rover-battery.pddl problems/rover-battery.pddl plans/rover-battery.plan foils/rover-battery-direct.plan || test $$? -eq 1
-	$(BIN)/helm-cli explain domains/rover-battery.pddl problems/rover-battery.pddl foils/rover-battery-direct.plan --plan plans/rover-battery.plan --lattice domains/rover-battery-levels.toml
+	$(BIN)/helm-cli demo
 
 lint: $(VENV)/.test
 	$(BIN)/ruff check helm_cli tests benchmarks scripts

@@ -19,7 +19,7 @@ REPO = Path(__file__).resolve().parent.parent
 README = (REPO / "README.md").read_text(encoding="utf-8")
 _BLOCK = re.compile(r"^```[a-z]*\n(.*?)^```", re.MULTILINE | re.DOTALL)
 _SECONDS = re.compile(r"\b\d+\.\d+ s\b")
-_SHIPPED = re.compile(r"(?<![\w$/.-])((?:domains|problems|foils|plans|tests)/[\w./-]*\w)")
+_SHIPPED = re.compile(r"(?<![\w$/.-])((?:domains|problems|foils|plans|tests)/[\w./*-]*[\w*])")
 P_OPTIONS = {"--abstract", "--abstract-file", "--abstract-random", "--seed"}
 
 
@@ -42,6 +42,8 @@ def examples() -> list[tuple[str, list[str]]]:
             while i < len(lines) and not lines[i].startswith("$ "):
                 shown.append(lines[i])
                 i += 1
+            while shown and (not shown[-1].strip() or shown[-1].startswith("# ")):
+                shown.pop()  # a comment that introduces the next command, not output
             found.append((command, shown))
     return found
 
@@ -55,7 +57,7 @@ def test_the_readme_has_examples() -> None:
 
 @pytest.mark.parametrize("path", sorted(set(_SHIPPED.findall(README))))
 def test_files_the_readme_uses_are_shipped(path: str) -> None:
-    assert (REPO / path).exists(), path
+    assert list(REPO.glob(path)), path  # a pattern such as foils/grocery-*.plan: some file
 
 
 @pytest.mark.parametrize(("command", "shown"), EXAMPLES, ids=[c[:60] for c, _ in EXAMPLES])
@@ -68,7 +70,10 @@ def test_examples_print_what_the_readme_shows(
             pytest.skip(f"IPC benchmarks not found at {root}")
         command = command.replace("$HELM_BENCHMARKS", str(root))
     out_folder = str(tmp_path / "out")
-    args = shlex.split(command.replace("out/", out_folder + "/"))[1:]
+    args = []
+    for word in shlex.split(command.replace("out/", out_folder + "/"))[1:]:
+        # the shell would expand a pattern such as foils/grocery-*.plan
+        args += sorted(str(p.relative_to(REPO)) for p in REPO.glob(word)) if "*" in word else [word]
     result = subprocess.run(
         [sys.executable, "-m", "helm_cli", *args],
         capture_output=True,
