@@ -96,10 +96,10 @@ def test_grocery_shows_a_different_explanation_to_each_level() -> None:
     ]:
         command, shown = next((c, s) for c, s in shown_steps(out) if c.endswith(f"--user {level}"))
         assert f"explanation 1: reveal {predicate} (cost {cost}, size 1)" in shown, command
-        assert f"minimal abstraction set: {level} (unknown: " in shown
+        assert f"the user's model (--user): {level} (does not know " in shown
     last_command, last = list(shown_steps(out))[-1]
     assert "--user" not in last_command
-    assert "minimal abstraction set: naive (unknown: " in last
+    assert "minimal abstraction set: naive (does not know " in last
 
 
 def test_from_another_folder_paths_are_absolute(

@@ -21,7 +21,6 @@ from __future__ import annotations
 
 import heapq
 import json
-import re
 import tomllib
 from collections.abc import Iterator
 from itertools import combinations
@@ -261,7 +260,7 @@ def test_explain_json_per_level(foil: str, level: str, method: str) -> None:
         assert doc["minimal_abstraction_set"] == []
         assert doc["explanations"] == []
         assert [(f["foil"], f["status"]) for f in doc["excluded_foils"]] == [
-            (str(foil_path(foil)), "valid-in-no-node")
+            (str(foil_path(foil)), "invalid-for-user")  # that level already sees it fail
         ]
         return
     assert result.exit_code == 0, result.output
@@ -284,7 +283,9 @@ def test_explain_text_per_level(foil: str, level: str, method: str) -> None:
     out = result.stdout
     if designed is None:
         assert result.exit_code == 1, result.output
-        assert f"excluded foil {foil_path(foil)}: valid-in-no-node" in out
+        assert (
+            f"excluded foil {foil_path(foil)}: invalid-for-user: already fails for {level}" in out
+        )
         assert "explanation 1" not in out
         return
     assert result.exit_code == 0, result.output
@@ -293,7 +294,7 @@ def test_explain_text_per_level(foil: str, level: str, method: str) -> None:
     assert f"explanation 1: reveal {predicate} (cost {cost}, size 1)\n" in out
     assert f"{foil_path(foil)} now fails for {level}:" in out
     assert "explanation 2" not in out
-    assert re.search(rf"minimal abstraction set: {level} \(unknown: ", out)
+    assert f"the user's model (--user): {level} (does not know " in out
 
 
 @pytest.mark.parametrize("method", METHODS)
@@ -314,5 +315,5 @@ def test_explain_without_user_covers_the_minimal_abstraction_set(
         (str(foil_path(f)), "naive") for f in foils
     }
     text = explain(*(str(foil_path(f)) for f in foils), "--method", method).stdout
-    assert "minimal abstraction set: naive (unknown: " in text
+    assert "minimal abstraction set: naive (does not know " in text
     assert f"(cost {sum(DESIGNED_COSTS[p] for p in expected)}, size {len(expected)})" in text
