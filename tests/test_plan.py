@@ -216,3 +216,23 @@ def test_json_stdout_is_one_document_in_a_real_process() -> None:
     assert result.returncode == 0, result.stderr
     document = json.loads(result.stdout)
     assert document["status"] == "solved" and document["length"] == len(document["plan"])
+
+
+@needs_fd
+def test_timeout_zero_means_no_limit() -> None:
+    document = plan_json(*DEMO, "--timeout", "0")  # as for explain and bench: 0 is no limit
+    assert document["status"] == "solved"
+    assert document["validated"] is True
+
+
+@needs_fd
+def test_foils_without_a_robot_plan_is_an_error_with_a_hint(tmp_path: Path) -> None:
+    domain, problem = tmp_path / "d.pddl", tmp_path / "p.pddl"
+    domain.write_text(UNSOLVABLE_DOMAIN, encoding="utf-8")
+    problem.write_text(UNSOLVABLE_PROBLEM, encoding="utf-8")
+    out = tmp_path / "foils"
+    result = run("foils", domain, problem, "-n", "1", "--out", out, "--abstract", "key")
+    assert result.exit_code == 1, (result.stdout, result.stderr)
+    error, hint = result.stderr.splitlines()
+    assert error.startswith("error: the robot's plan: no plan: fast-downward")
+    assert hint.startswith("  hint: ") and len(hint) > len("  hint: ")

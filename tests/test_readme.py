@@ -20,6 +20,8 @@ README = (REPO / "README.md").read_text(encoding="utf-8")
 _BLOCK = re.compile(r"^```[a-z]*\n(.*?)^```", re.MULTILINE | re.DOTALL)
 _SECONDS = re.compile(r"\b\d+\.\d+ s\b")
 _SHIPPED = re.compile(r"(?<![\w$/.-])((?:domains|problems|foils|plans|tests)/[\w./*-]*[\w*])")
+# paths the README shows inside a command's output folder (bench writes foils into --out)
+_WRITTEN = {"foils/rovers/p01/foil-1.plan"}
 P_OPTIONS = {"--abstract", "--abstract-file", "--abstract-random", "--seed"}
 
 
@@ -55,7 +57,7 @@ def test_the_readme_has_examples() -> None:
     assert len(EXAMPLES) >= 7
 
 
-@pytest.mark.parametrize("path", sorted(set(_SHIPPED.findall(README))))
+@pytest.mark.parametrize("path", sorted(set(_SHIPPED.findall(README)) - _WRITTEN))
 def test_files_the_readme_uses_are_shipped(path: str) -> None:
     assert list(REPO.glob(path)), path  # a pattern such as foils/grocery-*.plan: some file
 

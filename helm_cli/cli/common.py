@@ -11,22 +11,23 @@ from __future__ import annotations
 
 import contextlib
 import functools
-import json
 import os
 import signal
 import sys
-import traceback
 from collections.abc import Callable, Iterator, Sequence
 from enum import IntEnum
 from pathlib import Path
-from types import FrameType
-from typing import Any, ParamSpec, Protocol, TypeVar
+from typing import TYPE_CHECKING, Any, ParamSpec, Protocol, TypeVar
 
 import click
-from rich.console import Console
 
 from helm_cli.errors import HelmError, OptionError, SourceLocation, excerpt
 from helm_cli.semantics.validation import Semantics
+
+if TYPE_CHECKING:
+    from types import FrameType
+
+    from rich.console import Console
 
 P = ParamSpec("P")
 R = TypeVar("R")
@@ -47,6 +48,8 @@ GENERIC_HINT = "run 'helm-cli COMMAND --help' for the options and arguments"
 
 
 def stdout() -> Console:
+    from rich.console import Console
+
     console = Console(highlight=False, soft_wrap=True)
     if not console.is_terminal:
         console.width = PIPE_WIDTH
@@ -54,6 +57,8 @@ def stdout() -> Console:
 
 
 def stderr() -> Console:
+    from rich.console import Console
+
     return Console(stderr=True, highlight=False, soft_wrap=True)
 
 
@@ -65,6 +70,32 @@ def print_error(message: str, hint: str | None, location: str = "") -> None:
     where = f"{location}: " if location else ""
     click.echo(f"error: {where}{excerpt(message, MESSAGE_LIMIT)}", err=True)
     click.echo(f"  hint: {excerpt(hint or GENERIC_HINT, MESSAGE_LIMIT)}", err=True)
+
+
+# plain output -----------------------------------------------------------------------------------
+
+# what makes rich treat a pipe as a terminal (rich 13 to 15): with any of these set, or a real
+# terminal, output goes through rich; otherwise it is plain text, written without importing rich
+_RICH_TERMINAL_ENV = ("FORCE_COLOR", "TTY_COMPATIBLE", "TTY_INTERACTIVE", "JUPYTER_COLUMNS")
+
+
+def plain_stdout() -> bool:
+    """Whether stdout gets plain text: not a terminal, and nothing tells rich to treat it as one.
+
+    Rich prints styled text to such a stream as the bare characters (no wrapping: soft_wrap), so
+    commands can write the text themselves and skip importing and rendering rich.
+    """
+    return plain_stream(sys.stdout)
+
+
+def plain_stream(stream: Any) -> bool:
+    """:func:`plain_stdout` for any stream (stderr: whether rich would show a spinner there)."""
+    if any(os.environ.get(name) for name in _RICH_TERMINAL_ENV):
+        return False
+    try:
+        return not stream.isatty()
+    except (AttributeError, ValueError):
+        return False
 
 
 def report_error(error: HelmError) -> None:
@@ -187,6 +218,8 @@ def handle_errors(command: Callable[P, int]) -> Callable[P, None]:
         except (click.exceptions.Exit, click.ClickException):
             raise
         except Exception:
+            import traceback
+
             click.echo(
                 "internal error: helm-cli hit a bug; please report it with this traceback:",
                 err=True,
@@ -264,6 +297,8 @@ def requires(option: str, given: object, needed: str, present: bool) -> None:
 
 
 def emit_json(document: dict[str, Any]) -> None:
+    import json
+
     click.echo(json.dumps(document, indent=2, sort_keys=False))
 
 

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import sys
+
 import click
 
 from helm_cli.abstraction.setup import LatticeChoice
@@ -15,6 +17,7 @@ from helm_cli.cli.common import (
     interrupts,
     json_option,
     lattice_options,
+    plain_stdout,
     requires,
     semantics_option,
     stdout,
@@ -23,10 +26,9 @@ from helm_cli.cli.common import (
 from helm_cli.cli.progress import ProgressLine
 from helm_cli.costs import COST_MODELS
 from helm_cli.explain.request import ExplainReport, ExplainRequest, run_explain
-from helm_cli.render.explain import explain_json, explain_markdown, explain_text
-from helm_cli.search.astar import HEURISTICS
+from helm_cli.render.explain import explain_json, explain_markdown, explain_plain, explain_text
 from helm_cli.search.problem import ExplanationProblem, SearchStatus
-from helm_cli.search.registry import DEFAULT_METHOD, METHODS
+from helm_cli.search.registry import DEFAULT_METHOD, HEURISTIC_NAMES, METHODS
 
 
 def exit_code(report: ExplainReport) -> ExitCode:
@@ -53,7 +55,7 @@ def exit_code(report: ExplainReport) -> ExitCode:
 )
 @click.option(
     "--heuristic",
-    type=click.Choice(list(HEURISTICS)),
+    type=click.Choice(list(HEURISTIC_NAMES)),
     help="For --method astar (default hitting-set).",
 )
 @click.option(
@@ -144,6 +146,8 @@ def explain_command(
         emit_json(explain_json(report))
     elif markdown:
         click.echo(explain_markdown(report, verbose), nl=False)
+    elif plain_stdout():  # the common case in scripts and CI: no rich import, no rendering
+        sys.stdout.write(explain_plain(report, verbose))
     else:
         stdout().print(explain_text(report, verbose))
     return exit_code(report)

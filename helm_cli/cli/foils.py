@@ -16,9 +16,10 @@ from helm_cli.cli.common import (
     input_file,
     json_option,
     lattice_options_seeded,
+    print_error,
     semantics_option,
 )
-from helm_cli.cli.outputs import check_writable
+from helm_cli.cli.outputs import check_writable, make_folder, write_output
 from helm_cli.cli.plan import STATUS_EXIT, planner_option
 from helm_cli.compiling.compiled import CompiledTask
 from helm_cli.errors import OptionError
@@ -26,7 +27,7 @@ from helm_cli.foils.candidates import PlannerOptions
 from helm_cli.foils.generate import GENERATORS, NEEDS_ROBOT_PLAN, generate_foils, write_foils
 from helm_cli.loading.load import load_task
 from helm_cli.loading.plans import Plan, parse_plan_text, read_plan
-from helm_cli.planning.fast_downward import find_plan
+from helm_cli.planning.fast_downward import PlannerStatus, find_plan
 from helm_cli.planning.output import check_planner_plan
 from helm_cli.render.foils import foils_json, foils_text
 from helm_cli.render.planning import plan_summary
@@ -34,6 +35,13 @@ from helm_cli.semantics.abstract import AbstractChecker
 from helm_cli.semantics.validation import Semantics
 
 ROBOT_PLAN_FILE = "robot.plan"
+_ROBOT_PLAN_HINT = "give the robot's plan with --plan FILE (e.g. from 'helm-cli plan -o FILE')"
+_ROBOT_PLAN_HINTS = {
+    PlannerStatus.TIMEOUT: "raise --timeout (0: no limit), or " + _ROBOT_PLAN_HINT,
+    PlannerStatus.MEMOUT: "the planner ran out of memory; " + _ROBOT_PLAN_HINT,
+    PlannerStatus.UNSOLVABLE: "the problem has no plan, so there is nothing to contrast foils "
+    "with; check the problem's goal",
+}
 
 
 def chosen_node(lattice: Lattice, level: str | None, lattice_file: str | None) -> tuple[int, str]:
@@ -70,17 +78,18 @@ def chosen_node(lattice: Lattice, level: str | None, lattice_file: str | None) -
 @planner_option
 @click.option(
     "--timeout",
-    type=click.FloatRange(min=0, min_open=True),
+    type=click.FloatRange(min=0),
     default=60.0,
     show_default=True,
-    help="Seconds for planning the robot's plan when --plan is not given (exit 3 past it).",
+    help="Seconds for planning the robot's plan when --plan is not given (exit 3 past it; "
+    "0: no limit).",
 )
 @click.option(
     "--abstract-timeout",
-    type=click.FloatRange(min=0, min_open=True),
+    type=click.FloatRange(min=0),
     default=PlannerOptions.timeout,
     show_default=True,
-    help="Seconds per planner run of the abstract-plan generator.",
+    help="Seconds per planner run of the abstract-plan generator (0: no limit).",
 )
 @click.option(
     "--max-candidates", type=click.IntRange(min=1), help="Stop after this many candidates."
@@ -127,14 +136,17 @@ def foils_command(
     if plan_file is not None:
         robot = read_plan(plan_file)
     elif generator in NEEDS_ROBOT_PLAN:
-        result = find_plan(domain, problem, timeout=timeout, planner=planner)
+        result = find_plan(domain, problem, timeout=timeout or None, planner=planner)
         if not result.solved:
-            click.echo(f"error: the robot's plan: {plan_summary(result, None, None)}", err=True)
+            print_error(
+                f"the robot's plan: {plan_summary(result, None, None)}",
+                _ROBOT_PLAN_HINTS.get(result.status, _ROBOT_PLAN_HINT),
+            )
             return STATUS_EXIT[result.status]
         checked = check_planner_plan(compiled, result)
-        out.mkdir(parents=True, exist_ok=True)
+        make_folder(out)
         robot_path = out / ROBOT_PLAN_FILE
-        robot_path.write_text(checked.text(), encoding="utf-8")
+        write_output(robot_path, checked.text())
         robot = parse_plan_text(checked.text(), str(robot_path))
         robot_name = str(robot_path)
     checker = AbstractChecker(compiled, Semantics(semantics), conflict_budget)
@@ -147,7 +159,7 @@ def foils_command(
         seed or 0,
         generator,
         node_label=label,
-        planner=PlannerOptions(planner, abstract_timeout),
+        planner=PlannerOptions(planner, abstract_timeout or None),  # 0: no limit
         max_candidates=max_candidates,
     )
     paths = write_foils(generation, out)

@@ -74,6 +74,18 @@ def check_writable(path: str, kind: Literal["file", "folder"], option: str = "")
         ) from None
 
 
+def make_folder(path: str | Path) -> None:
+    """Create an output folder with its parents; a failure is an error, not a traceback."""
+    try:
+        Path(path).mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise OptionError(
+            f"cannot create the folder: {exc.strerror or exc}",
+            SourceLocation(str(path)),
+            "check the disk space and the folder's permissions",
+        ) from None
+
+
 def write_output(path: str | Path, text: str) -> None:
     """Write a result file; a failure (disk full, removed folder) is an error, not a traceback."""
     try:

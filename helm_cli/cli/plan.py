@@ -2,14 +2,11 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import click
 
 from helm_cli.cli.common import ExitCode, emit_json, handle_errors, input_file, json_option
-from helm_cli.cli.outputs import check_writable
+from helm_cli.cli.outputs import check_writable, write_output
 from helm_cli.compiling.compiled import CompiledTask
-from helm_cli.errors import HelmError, SourceLocation
 from helm_cli.loading.load import load_task
 from helm_cli.planning.fast_downward import DEFAULT_PLANNER, PlannerStatus, find_plan
 from helm_cli.planning.output import check_planner_plan
@@ -41,8 +38,8 @@ planner_option = click.option(
 @click.option("--optimal", is_flag=True, help="An optimal configuration (A* with LM-cut).")
 @click.option(
     "--timeout",
-    type=click.FloatRange(min=0, min_open=True),
-    help="Seconds the planner's process may run (exit 3 when it runs out).",
+    type=click.FloatRange(min=0),
+    help="Seconds the planner's process may run (exit 3 when it runs out; 0: no limit).",
 )
 @click.option("-o", "--output", metavar="FILE", help="Write the plan here (else stdout).")
 @json_option
@@ -64,15 +61,10 @@ def plan_command(
     if output is not None:
         check_writable(output, "file", "-o/--output")  # before the planner runs, not after
     compiled = CompiledTask(load_task(domain, problem))  # our checks and messages come first
-    result = find_plan(domain, problem, optimal=optimal, timeout=timeout, planner=planner)
+    result = find_plan(domain, problem, optimal=optimal, timeout=timeout or None, planner=planner)
     checked = check_planner_plan(compiled, result) if result.solved else None
     if checked is not None and output is not None:
-        try:
-            Path(output).write_text(checked.text(), encoding="utf-8")
-        except OSError as exc:
-            raise HelmError(
-                exc.strerror or "cannot write", SourceLocation(output), "check the -o path"
-            ) from None
+        write_output(output, checked.text())
     if as_json:
         emit_json(plan_json(domain, problem, result, checked, output))
     elif checked is not None and output is None:

@@ -2,12 +2,10 @@
 
 from __future__ import annotations
 
-from pathlib import Path
+from typing import TYPE_CHECKING
 
 from helm_cli.errors import HelmError, SourceLocation
-from helm_cli.loading import normalise, sexpr, structure
-from helm_cli.loading.build import DomainBuilder, Locator, build_problem
-from helm_cli.loading.parse import parse_domain_text, parse_problem_text
+from helm_cli.loading import task_cache
 from helm_cli.loading.task import Domain, Task
 
 # the kind of file → (what starts a comment, the hint for bytes that are not UTF-8)
@@ -27,6 +25,15 @@ _TEXT_KINDS: dict[str, tuple[str, str]] = {
     "predicates": ("#;", "a predicate list is UTF-8 text, one predicate name per line"),
 }
 
+if TYPE_CHECKING:
+    from pathlib import Path
+
+    from helm_cli.loading.build import DomainBuilder, Locator
+    from helm_cli.loading.normalise import TextPass
+
+# The checking modules (and through them `pddl` and lark) are imported on first use: a task
+# from the task cache needs none of them.
+
 
 def read_text(path: str | Path, kind: str = "PDDL") -> str:
     """A text file as ``kind`` (PDDL, plan, manifest, lattice, costs, predicates) is read.
@@ -36,7 +43,8 @@ def read_text(path: str | Path, kind: str = "PDDL") -> str:
     """
     file = str(path)
     try:
-        data = Path(path).read_bytes()
+        with open(path, "rb") as f:  # not Path.read_bytes: it costs more per plan
+            data = f.read()
     except FileNotFoundError:
         raise HelmError("no such file", SourceLocation(file), "check the path") from None
     except IsADirectoryError:
@@ -79,18 +87,31 @@ def _decode_with_comments(data: bytes, file: str, kind: str) -> str:
 
 
 def _prepare(
-    path: str | Path, passes: tuple[normalise.TextPass, ...], kind: str
+    path: str | Path, passes: tuple[TextPass, ...], kind: str, raw: str | None = None
 ) -> tuple[str, Locator]:
+    from helm_cli.loading import sexpr, structure
+    from helm_cli.loading.build import Locator
+
     file = str(path)
-    text = normalise.run(read_text(path), passes)
+    text = normalise_text(read_text(path) if raw is None else raw, passes)
     define = structure.define_block(sexpr.read(text), file, kind)
     return text, Locator(file, define)
 
 
+def normalise_text(text: str, passes: tuple[TextPass, ...]) -> str:
+    from helm_cli.loading import normalise
+
+    return normalise.run(text, passes)
+
+
 def _load_domain(
-    path: str | Path, allow_nondeterministic: bool = False
+    path: str | Path, allow_nondeterministic: bool = False, raw: str | None = None
 ) -> tuple[Domain, DomainBuilder]:
-    text, locator = _prepare(path, normalise.DOMAIN_PASSES, "domain")
+    from helm_cli.loading import normalise, structure
+    from helm_cli.loading.build import DomainBuilder
+    from helm_cli.loading.parse import parse_domain_text
+
+    text, locator = _prepare(path, normalise.DOMAIN_PASSES, "domain", raw)
     structure.check_domain_structure(locator.file, locator.define, allow_nondeterministic)
     builder = DomainBuilder(parse_domain_text(text, locator.file), locator)
     return builder.build(), builder
@@ -108,8 +129,33 @@ def load_task(
     A FOND action's effects are all-or-nothing: only :class:`AbstractChecker` (which treats such
     an action as uncertain) decides plans in such a task; concrete validation would ignore it.
     """
-    domain, builder = _load_domain(domain_path, allow_nondeterministic)
-    text, locator = _prepare(problem_path, normalise.PROBLEM_PASSES, "problem")
+    try:
+        texts = read_text(domain_path), read_text(problem_path)
+        key = task_cache.key(
+            str(domain_path), texts[0], str(problem_path), texts[1], allow_nondeterministic
+        )
+    except (HelmError, OSError):  # report unreadable files in the usual order, uncached
+        return _load_task(domain_path, problem_path, allow_nondeterministic)
+    cached = task_cache.get(key)
+    if cached is not None:
+        return cached
+    task = _load_task(domain_path, problem_path, allow_nondeterministic, texts)
+    task_cache.put(key, task)
+    return task
+
+
+def _load_task(
+    domain_path: str | Path,
+    problem_path: str | Path,
+    allow_nondeterministic: bool,
+    texts: tuple[str, str] | tuple[None, None] = (None, None),
+) -> Task:
+    from helm_cli.loading import normalise, structure
+    from helm_cli.loading.build import build_problem
+    from helm_cli.loading.parse import parse_problem_text
+
+    domain, builder = _load_domain(domain_path, allow_nondeterministic, texts[0])
+    text, locator = _prepare(problem_path, normalise.PROBLEM_PASSES, "problem", texts[1])
     structure.check_problem_structure(locator.file, locator.define)
     ast = parse_problem_text(text, locator.file)
     return Task(domain, build_problem(ast, domain, locator, builder.relocated(locator)))

@@ -9,10 +9,19 @@ unless ``verbose``.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from rich.text import Text
 
 LIMIT = 8  # items of a list shown before "and N more" (--verbose shows all)
 TOP = "top"
 ROBOT = "robot"
+
+Segments = list[tuple[str, str]]  # (text, rich style; "" for none)
+
+# the characters rich's Text drops (rich.control.strip_control_codes): BEL, BS, VT, FF, CR
+_RICH_STRIPPED = {7: None, 8: None, 11: None, 12: None, 13: None}
 
 
 def number(value: float) -> int | float:
@@ -60,3 +69,21 @@ def node_label(
             return f"knows only {listing(known, verbose, 'predicates')} of ℙ"
         return f"does not know {listing(unknown, verbose, 'predicates')}"
     return f"{name} (does not know {listing(unknown, verbose, 'predicates')})"
+
+
+def styled(segments: Segments) -> Text:
+    from rich.text import Text
+
+    text = Text()
+    for piece, style in segments:
+        text.append(piece, style=style or None)
+    return text
+
+
+def plain(segments: Segments) -> str:
+    """The characters rich writes for ``styled(segments)`` to a pipe (soft wrap, no colour):
+    control codes dropped and tabs expanded as rich does."""
+    text = "".join(piece for piece, _ in segments).translate(_RICH_STRIPPED)
+    if "\t" in text:
+        text = "\n".join(line.expandtabs(8) for line in text.split("\n"))
+    return text

@@ -2,15 +2,15 @@
 
 from __future__ import annotations
 
-from typing import Any
-
-from rich.console import Group, RenderableType
-from rich.text import Text
+from typing import TYPE_CHECKING, Any
 
 from helm_cli.abstraction.consistency import FoilStatus
 from helm_cli.explain.request import ExplainReport
-from helm_cli.render import LIMIT, listing, node_label, number, short_name
+from helm_cli.render import LIMIT, Segments, listing, node_label, number, plain, short_name
 from helm_cli.render.validation import validation_json
+
+if TYPE_CHECKING:
+    from rich.console import RenderableType
 
 SCHEMA = "helm-cli/explain/1"
 
@@ -95,71 +95,86 @@ def _why(steps: tuple[str, ...], verbose: bool) -> tuple[list[str], int]:
     return list(steps[:LIMIT]), len(steps) - LIMIT
 
 
-def explain_text(report: ExplainReport, verbose: bool = False) -> RenderableType:
-    parts: list[RenderableType] = []
+def explain_lines(report: ExplainReport, verbose: bool = False) -> Segments:
+    """The text report, one (line, rich style) per line: rich renders them on a terminal, the
+    plain path joins them (rich prints exactly the characters to a pipe)."""
+    parts: Segments = []
     for warning in report.abstraction.warnings:
-        parts.append(Text(f"warning: {warning}", style="yellow"))
+        parts.append((f"warning: {warning}", "yellow"))
     if report.plan is not None:
         parts.append(
-            Text(
+            (
                 f"robot plan {report.plan.plan}: valid ({report.plan.length} steps, "
-                f"cost {number(report.plan.cost)})"
+                f"cost {number(report.plan.cost)})",
+                "",
             )
         )
     for excluded in report.abstraction.foils:
         if excluded.status is not FoilStatus.CONSIDERED:
             parts.append(
-                Text(
+                (
                     f"excluded foil {excluded.foil}: {excluded.status.value}: {excluded.reason}",
-                    style="yellow",
+                    "yellow",
                 )
             )
     if not report.explanations:
         parts.append(
-            Text(
+            (
                 report.search.message
                 if report.search
                 else f"nothing to explain: {report.abstraction.note}",
-                style="bold",
+                "bold",
             )
         )
     for rank, e in enumerate(report.explanations, start=1):
         ex = e.explanation
         parts.append(
-            Text(
+            (
                 f"\nexplanation {rank}: reveal {', '.join(ex.predicates)} "
                 f"(cost {number(ex.cost)}, size {ex.size})",
-                style="bold",
+                "bold",
             )
         )
         for u in e.updates:
-            parts.append(Text(f"  {u.name}: {u.sentence()}"))
+            parts.append((f"  {u.name}: {u.sentence()}", ""))
         for f in e.failures:
             parts.append(
-                Text(
+                (
                     f"  {f.foil} now fails for {short_name(f.model)}:",
-                    style="green" if f.verdict.value == "invalid" else "red",
+                    "green" if f.verdict.value == "invalid" else "red",
                 )
             )
             shown, more = _why(f.blocked_steps, verbose)
             for step in shown:
-                parts.append(Text(f"    {step}"))
+                parts.append((f"    {step}", ""))
             if more:
-                parts.append(Text(f"    ... and {more} more blocked steps (--verbose lists them)"))
+                parts.append((f"    ... and {more} more blocked steps (--verbose lists them)", ""))
             for goal in f.unreachable_goals:
-                parts.append(Text(f"    goal {goal} cannot be reached"))
+                parts.append((f"    goal {goal} cannot be reached", ""))
             if not f.blocked_steps and not f.unreachable_goals:
-                parts.append(Text(f"    {f.reason}"))
-    parts.append(Text(f"\n{_models_line(report, verbose)}"))
+                parts.append((f"    {f.reason}", ""))
+    parts.append((f"\n{_models_line(report, verbose)}", ""))
     if report.search is not None:
         s = report.search
         proof = "optimal (proven)" if s.optimal else "not proven optimal"
         parts.append(
-            Text(f"method {s.method}: {proof}; {s.checks} foil checks; {report.seconds:.2f} s")
+            (f"method {s.method}: {proof}; {s.checks} foil checks; {report.seconds:.2f} s", "")
         )
         if s.message:
-            parts.append(Text(f"  {s.message}"))
-    return Group(*parts)
+            parts.append((f"  {s.message}", ""))
+    return parts
+
+
+def explain_text(report: ExplainReport, verbose: bool = False) -> RenderableType:
+    from rich.console import Group
+    from rich.text import Text
+
+    return Group(*(Text(line, style=style) for line, style in explain_lines(report, verbose)))
+
+
+def explain_plain(report: ExplainReport, verbose: bool = False) -> str:
+    """What ``console.print(explain_text(report, verbose))`` writes to a pipe."""
+    return "".join(plain([(line, "")]) + "\n" for line, _ in explain_lines(report, verbose))
 
 
 def explain_markdown(report: ExplainReport, verbose: bool = False) -> str:
