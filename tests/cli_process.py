@@ -17,6 +17,8 @@ import threading
 import time
 from pathlib import Path
 
+from tests.conftest import default_sigint
+
 REPO = Path(__file__).resolve().parent.parent
 STDERR_LIMIT = 2_500  # bytes: one error line and one hint, however large the input
 WAIT = 120.0  # seconds a test waits for something to appear before it gives up (not a target)
@@ -66,6 +68,7 @@ class Terminal:
             stdin=stdin if stdin is not None else subprocess.DEVNULL,
             cwd=REPO,
             env=env,
+            preexec_fn=default_sigint,  # a background `make test` would pass SIGINT ignored
         )
         os.close(slave)
         self.seen = b""

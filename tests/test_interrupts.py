@@ -19,7 +19,7 @@ from pathlib import Path
 
 import pytest
 
-from tests.cli_process import WAIT, Terminal, run
+from tests.cli_process import WAIT, Terminal, default_sigint, run
 
 REPO = Path(__file__).resolve().parent.parent
 DEMO_PROBLEM = REPO / "problems" / "rover-battery.pddl"
@@ -83,6 +83,7 @@ def test_ctrl_c_while_loading_without_a_terminal(tmp_path: Path) -> None:
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         cwd=REPO,
+        preexec_fn=default_sigint,  # a background `make test` would pass SIGINT ignored
     )
     try:
         writer = open_writer(fifo)
