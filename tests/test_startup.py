@@ -170,7 +170,8 @@ def test_an_unknown_command_is_a_usage_error() -> None:
     # the project's error format (HelmGroup), listing the registry's commands without loading them
     error, hint = result.output.splitlines()
     assert error == "error: no such command 'valdate'"
-    assert hint == "  hint: the commands are: " + ", ".join(sorted(COMMANDS))
+    # the suggestion comes from every registered command, loaded or not
+    assert hint == "  hint: did you mean validate? the commands are: " + ", ".join(sorted(COMMANDS))
 
 
 # plain text equals rich's rendering to a pipe ---------------------------------------------
