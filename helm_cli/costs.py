@@ -94,7 +94,7 @@ COST_MODELS: Mapping[str, CostModel] = {"updates": updates_costs, "unit": unit_c
 
 def read_cost_file(path: str | Path, task: Task, predicates: Sequence[str]) -> dict[str, float]:
     file = str(path)
-    text = read_text(path)
+    text = read_text(path, "costs")
     data: object
     if file.endswith((".yaml", ".yml")):
         import yaml
@@ -145,7 +145,7 @@ def read_cost_file(path: str | Path, task: Task, predicates: Sequence[str]) -> d
             raise OptionError(
                 f"cost of '{key}' must be a finite non-negative number, got {value!r}",
                 where,
-                None,
+                f"e.g. {key} = 1.5 (0 makes revealing it free)",
             )
         if name in costs:
             costs[name] = float(value)

@@ -212,7 +212,8 @@ def test_records_do_not_depend_on_pythonhashseed(tiny: Path, tmp_path: Path) -> 
 
 def test_timeouts_are_reported_not_hidden(tmp_path: Path) -> None:
     require_benchmarks()
-    result = bench(tmp_path, "--timeout", "0", "--methods", "blind,ihs", "--json")
+    # a microsecond: every search runs out (0 would mean no limit, as for explain)
+    result = bench(tmp_path, "--timeout", "0.000001", "--methods", "blind,ihs", "--json")
     assert result.exit_code == 0, result.stderr
     summary = json.loads(result.stdout)
     records = runs(tmp_path)
@@ -221,6 +222,25 @@ def test_timeouts_are_reported_not_hidden(tmp_path: Path) -> None:
         assert r["status"] == "timeout" and r["cost"] is not None  # the incumbent, kept
     rows = section((tmp_path / "table.md").read_text(), "Optimality and timeouts")
     assert all(row["blind timeouts"] == "1" and row["ihs proven optimal"] == "0/1" for row in rows)
+
+
+def test_timeout_zero_means_no_limit(tmp_path: Path) -> None:
+    require_benchmarks()
+    result = bench(tmp_path, "--timeout", "0", "--methods", "ihs", "--json")
+    assert result.exit_code == 0, result.stderr
+    assert json.loads(result.stdout)["timeouts"] == 0
+    records = runs(tmp_path)
+    assert records and all(r["status"] == "optimal" for r in records), records
+    assert "no time limit (--timeout 0)" in (tmp_path / "table.md").read_text()
+
+
+def test_an_unwritable_out_is_refused_before_any_run(tmp_path: Path) -> None:
+    blocker = tmp_path / "a-file"
+    blocker.write_text("", encoding="utf-8")
+    result = CliRunner().invoke(cli, ["bench", *TINY, "--out", str(blocker / "out")])
+    assert result.exit_code == 2
+    assert result.stderr.startswith(f"error: {blocker / 'out'}: {blocker} is a file, not a folder")
+    assert "  hint: " in result.stderr
 
 
 def test_without_matplotlib_everything_but_the_plot_is_written(

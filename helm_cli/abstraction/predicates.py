@@ -74,7 +74,7 @@ def check_names(
 def read_predicate_file(domain: Domain, path: str | Path) -> tuple[str, ...]:
     """One predicate per line; blank lines and ``#`` or ``;`` comments are ignored."""
     out: list[str] = []
-    for number, line in enumerate(read_text(path).splitlines(), start=1):
+    for number, line in enumerate(read_text(path, "predicates").splitlines(), start=1):
         name = line.split("#")[0].split(";")[0].strip().lower()
         if not name:
             continue
@@ -111,7 +111,9 @@ def choose_abstractable(
     given = [x for x in (names, file, fraction) if x is not None]
     if len(given) > 1:
         raise OptionError(
-            "give at most one of --abstract, --abstract-file, --abstract-random", None, None
+            "give at most one of --abstract, --abstract-file, --abstract-random",
+            None,
+            "each of them chooses ℙ; without any, ℙ is every predicate of the domain",
         )
     if names is not None:
         chosen = check_names(domain, names.split(","))

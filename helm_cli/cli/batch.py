@@ -23,6 +23,7 @@ from rich.progress import Progress
 
 from helm_cli.cli.common import ExitCode, handle_errors, input_file, stderr
 from helm_cli.cli.explain import exit_code
+from helm_cli.cli.outputs import check_writable
 from helm_cli.errors import HelmError, OptionError
 from helm_cli.executors import (
     DEFAULT_RETRIES,
@@ -82,6 +83,13 @@ def _result(line: ManifestLine, manifest: str, outcome: Outcome[Result] | None) 
         }
     assert outcome is not None
     if outcome.value is not None:
+        error = outcome.value.get("error")
+        if isinstance(error, dict) and error.get("location") is None:  # e.g. -k 0: the line
+            return {
+                **head,
+                **outcome.value,
+                "error": {**error, "location": f"{manifest}:{line.number}"},
+            }
         return {**head, **outcome.value}
     code, hint = _NO_RESULT[outcome.status]
     error = LineError(f"no result: {outcome.reason}", f"{manifest}:{line.number}", hint)
@@ -177,7 +185,7 @@ def _write_atomically(path: str, text: str) -> None:
     type=click.IntRange(min=1),
     default=1,
     show_default=True,
-    help="Parallel local worker processes.",
+    help="Parallel local worker processes (at least 1).",
 )
 @click.option(
     "--scheduler",
@@ -192,12 +200,7 @@ def _write_atomically(path: str, text: str) -> None:
     show_default=True,
     help="Extra attempts for a line whose worker died (or that raised) before it is failed.",
 )
-@click.option(
-    "-o",
-    "--output",
-    type=click.Path(dir_okay=False),
-    help="Write JSON lines here instead of stdout.",
-)
+@click.option("-o", "--output", metavar="FILE", help="Write JSON lines here instead of stdout.")
 @click.option(
     "--expect",
     type=input_file,
@@ -206,7 +209,6 @@ def _write_atomically(path: str, text: str) -> None:
 )
 @click.option(
     "--write-expected",
-    type=click.Path(dir_okay=False),
     metavar="FILE",
     help="Write this run's results as the accepted ones for --expect.",
 )
@@ -233,6 +235,10 @@ def batch_command(
         raise OptionError(
             "--expect and --write-expected exclude each other", None, "give one of them"
         )
+    if output is not None:
+        check_writable(output, "file", "-o/--output")
+    if write_expected is not None:
+        check_writable(write_expected, "file", "--write-expected")
     expected = parse_expected(read_text(expect), expect) if expect else None
     lines = read_manifest(manifest)
     spec = ExecutorSpec(jobs=jobs, scheduler=scheduler, retries=retries)

@@ -17,6 +17,7 @@ from helm_cli.benchmarks.sources import cached_plan, library_foils, planner_avai
 from helm_cli.benchmarks.suites import SUITES, discover
 from helm_cli.benchmarks.summary import summarise
 from helm_cli.cli.common import ExitCode, emit_json, handle_errors, json_option, stderr
+from helm_cli.cli.outputs import check_writable
 from helm_cli.errors import OptionError
 from helm_cli.executors import ExecutorSpec
 
@@ -55,7 +56,11 @@ def _methods(text: str, suite_methods: tuple[tuple[str, str], ...]) -> tuple[tup
     "--methods", default="blind,astar,greedy,ihs", show_default=True, help="Methods to run."
 )
 @click.option(
-    "--timeout", type=click.FloatRange(min=0), default=60.0, show_default=True, help="Per run, s."
+    "--timeout",
+    type=click.FloatRange(min=0),
+    default=60.0,
+    show_default=True,
+    help="Per run, s (0: no limit).",
 )
 @click.option(
     "--jobs",
@@ -71,7 +76,13 @@ def _methods(text: str, suite_methods: tuple[tuple[str, str], ...]) -> tuple[tup
     help="Run the problems on a Dask cluster: tcp://HOST:PORT, or local:N (helm-cli[cluster]).",
 )
 @click.option("--seed", type=int, default=0, show_default=True, help="Seeds ℙ and the foils.")
-@click.option("--out", type=click.Path(file_okay=False), default="bench-out", show_default=True)
+@click.option(
+    "--out",
+    metavar="DIR",
+    default="bench-out",
+    show_default=True,
+    help="Folder for table.md, runs.csv, runs.json, greedy.png (created if needed).",
+)
 @click.option(
     "--plans",
     type=click.Path(file_okay=False),
@@ -108,6 +119,7 @@ def bench_command(
     chosen = SUITES[suite]
     sizes = _ints(foils, "--foils")
     picked = _methods(methods, chosen.methods)
+    check_writable(out, "folder", "--out")  # before hours of runs, not after
     root = Path(os.environ.get("HELM_BENCHMARKS", DEFAULT_BENCHMARKS))
     refs = discover(root, chosen, problems)
     out_dir = Path(out)
@@ -146,9 +158,10 @@ def bench_command(
     names = [m for m, _ in picked]
     rows = summarise(records, chosen.domains, sizes, names)
     where = f"--scheduler {scheduler}" if scheduler else f"--jobs {jobs}"
+    limit = f"--timeout {timeout:g} s per run" if timeout > 0 else "no time limit (--timeout 0)"
     conditions = (
         f"{len(refs)} problems, |F| = {', '.join(map(str, sizes))}, methods {', '.join(names)}"
-        f" (astar with the paper's heuristic), --timeout {timeout:g} s per run, {where},"
+        f" (astar with the paper's heuristic), {limit}, {where},"
         f" --seed {seed}; wall time {wall:.1f} s including robot plans and foil generation,"
         f" on {os.cpu_count()} cores (load average {load:.2f} at the start)."
     )

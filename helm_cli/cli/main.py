@@ -17,12 +17,14 @@ list every command without importing them (tests/test_startup.py checks the copy
 from __future__ import annotations
 
 import importlib
+import sys
 from gettext import gettext as _
 from typing import NamedTuple
 
 import click
 
 from helm_cli import __version__
+from helm_cli.cli.common import ExitCode, HelmGroup, report_interrupted
 
 
 class Entry(NamedTuple):
@@ -78,8 +80,11 @@ def load_command(name: str) -> click.Command:
     return command
 
 
-class LazyGroup(click.Group):
-    """A group whose commands come from :data:`COMMANDS`, imported when first asked for."""
+class LazyGroup(HelmGroup):
+    """A group whose commands come from :data:`COMMANDS`, imported when first asked for.
+
+    It is a :class:`HelmGroup`, so usage errors (an unknown command included) and Ctrl-C while a
+    command's module is imported come out in the project's format."""
 
     def list_commands(self, ctx: click.Context) -> list[str]:
         return sorted({*super().list_commands(ctx), *COMMANDS})
@@ -88,6 +93,17 @@ class LazyGroup(click.Group):
         if cmd_name not in self.commands and cmd_name in COMMANDS:
             self.add_command(load_command(cmd_name), cmd_name)
         return super().get_command(ctx, cmd_name)
+
+    def resolve_command(
+        self, ctx: click.Context, args: list[str]
+    ) -> tuple[str | None, click.Command | None, list[str]]:
+        """click suggests near names from the commands loaded so far; suggest from them all."""
+        try:
+            return super().resolve_command(ctx, args)
+        except click.exceptions.NoSuchCommand as error:
+            raise click.exceptions.NoSuchCommand(
+                error.command_name, possibilities=self.list_commands(ctx), ctx=ctx
+            ) from None
 
     def format_commands(self, ctx: click.Context, formatter: click.HelpFormatter) -> None:
         """The command list of ``--help`` from the registry's short help, importing nothing."""
@@ -109,4 +125,10 @@ def cli() -> None:
 
 
 def main() -> None:
-    cli(prog_name="helm-cli")
+    # HelmGroup.main turns Ctrl-C into exit 130 once click runs; this covers the moments
+    # before and after it (no traceback whenever the user presses Ctrl-C)
+    try:
+        cli(prog_name="helm-cli")
+    except KeyboardInterrupt:
+        report_interrupted()
+        sys.exit(ExitCode.INTERRUPTED)

@@ -256,4 +256,4 @@ def compile_plan_file(
     compiled: CompiledTask, path: str
 ) -> tuple[tuple[GroundAction, ...], float | None]:
     """Read, check and compile the plan in ``path``: its ground actions and declared cost."""
-    return compile_plan_text(compiled, read_text(path), path)
+    return compile_plan_text(compiled, read_text(path, "plan"), path)

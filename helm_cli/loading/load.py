@@ -8,6 +8,23 @@ from helm_cli.errors import HelmError, SourceLocation
 from helm_cli.loading import task_cache
 from helm_cli.loading.task import Domain, Task
 
+# the kind of file → (what starts a comment, the hint for bytes that are not UTF-8)
+_TEXT_KINDS: dict[str, tuple[str, str]] = {
+    "PDDL": (
+        ";",
+        "PDDL is read as UTF-8 (ASCII is fine); other bytes may only appear in ';' comments",
+    ),
+    "plan": (
+        ";",
+        "a plan file is UTF-8 text, one (action arg ...) per line; other bytes may only appear "
+        "in ';' comments",
+    ),
+    "manifest": ("", "a manifest is UTF-8 JSON, one object per line; save it as UTF-8"),
+    "lattice": ("#", "a lattice file is UTF-8 TOML; other bytes may only appear in '#' comments"),
+    "costs": ("#", "a cost file is UTF-8 TOML or YAML; save it as UTF-8"),
+    "predicates": ("#;", "a predicate list is UTF-8 text, one predicate name per line"),
+}
+
 if TYPE_CHECKING:
     from pathlib import Path
 
@@ -18,18 +35,55 @@ if TYPE_CHECKING:
 # from the task cache needs none of them.
 
 
-def read_text(path: str | Path) -> str:
+def read_text(path: str | Path, kind: str = "PDDL") -> str:
+    """A text file as ``kind`` (PDDL, plan, manifest, lattice, costs, predicates) is read.
+
+    Bytes that are not UTF-8 are reported by line and column, unless they sit in a comment
+    (where editors in other encodings often leave them): there they are replaced and ignored.
+    """
+    file = str(path)
     try:
-        with open(path, encoding="utf-8") as f:  # not Path.read_text: 2x the time per plan
-            return f.read()
+        with open(path, "rb") as f:  # not Path.read_bytes: it costs more per plan
+            data = f.read()
     except FileNotFoundError:
-        raise HelmError("no such file", SourceLocation(str(path)), "check the path") from None
-    except UnicodeDecodeError as exc:
+        raise HelmError("no such file", SourceLocation(file), "check the path") from None
+    except IsADirectoryError:
         raise HelmError(
-            f"not UTF-8 text (byte {exc.start})", SourceLocation(str(path)), "is this a PDDL file?"
+            "is a folder, not a file", SourceLocation(file), "give the path of a file in it"
         ) from None
     except OSError as exc:
-        raise HelmError(exc.strerror or "cannot read", SourceLocation(str(path))) from None
+        raise HelmError(
+            exc.strerror or "cannot read", SourceLocation(file), "check the file's permissions"
+        ) from None
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError:
+        return _decode_with_comments(data, file, kind)
+
+
+def _decode_with_comments(data: bytes, file: str, kind: str) -> str:
+    comments, hint = _TEXT_KINDS.get(kind, _TEXT_KINDS["PDDL"])
+    out: list[str] = []
+    for number, line in enumerate(data.split(b"\n"), start=1):
+        try:
+            out.append(line.decode("utf-8"))
+            continue
+        except UnicodeDecodeError as exc:
+            bad = exc.start
+        # comment characters are ASCII, so a byte search cannot hit the middle of a character
+        starts = [i for i in (line.find(c.encode()) for c in comments) if i >= 0]
+        comment = min(starts) if starts else -1
+        if 0 <= comment < bad:
+            code = line[:comment].decode("utf-8")  # valid: the first bad byte comes later
+            out.append(code + line[comment:].decode("utf-8", errors="replace"))
+            continue
+        column = len(line[:bad].decode("utf-8")) + 1
+        raise HelmError(
+            f"byte 0x{line[bad]:02x} is not UTF-8 text",
+            SourceLocation(file, number, column),
+            hint,
+        )
+    return "\n".join(out)
 
 
 def _prepare(

@@ -62,10 +62,10 @@ def validation_segments(result: ValidationResult) -> Segments:
     if result.semantics.value == "strict" and result.first_failure is not None:
         f = result.first_failure
         out.append((f"  step {f.step} {f.action} fails: unmet precondition ", "red"))
-        out.append((" ".join(f.unmet) + "\n", ""))
+        out.append((", ".join(f.unmet) + "\n", ""))
     for f in result.noop_steps:
         out.append((f"  step {f.step} {f.action} is a no-op: unmet precondition ", "yellow"))
-        out.append((" ".join(f.unmet) + "\n", ""))
+        out.append((", ".join(f.unmet) + "\n", ""))
     for goal in result.unmet_goals:
         out.append(("  goal not reached: ", "red"))
         out.append((goal + "\n", ""))
