@@ -121,8 +121,7 @@ def test_every_command_module_is_in_the_registry() -> None:
         "__init__",
         "common",
         "main",
-        "outputs",  # shared helpers of the commands, not commands
-        "progress",
+        "progress",  # shared helpers of the commands, not commands
     }
     assert {m.rsplit(".", 1)[1] for m in COMMAND_MODULES} == on_disk
     for name in COMMANDS:

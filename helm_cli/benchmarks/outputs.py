@@ -11,8 +11,8 @@ from helm_cli.benchmarks.plot import PLOT_HINT, plot_available, write_greedy_plo
 from helm_cli.benchmarks.records import RunRecord
 from helm_cli.benchmarks.render import runs_csv, runs_json, table_markdown
 from helm_cli.benchmarks.summary import Row
-from helm_cli.cli.outputs import make_folder, write_output
 from helm_cli.errors import OptionError, SourceLocation
+from helm_cli.outputs import make_folder, write_output
 
 
 @dataclass(frozen=True)

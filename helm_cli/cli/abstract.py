@@ -21,12 +21,12 @@ from helm_cli.cli.common import (
     requires,
     semantics_option,
 )
-from helm_cli.cli.outputs import check_writable
 from helm_cli.cli.progress import ProgressLine
 from helm_cli.compiling.compiled import CompiledTask
 from helm_cli.errors import OptionError, SourceLocation
 from helm_cli.loading.load import load_task
 from helm_cli.loading.task import Task
+from helm_cli.outputs import check_writable
 from helm_cli.semantics.validation import Semantics
 
 

@@ -23,7 +23,6 @@ from rich.progress import Progress
 
 from helm_cli.cli.common import ExitCode, handle_errors, input_file, stderr
 from helm_cli.cli.explain import exit_code
-from helm_cli.cli.outputs import check_writable
 from helm_cli.errors import HelmError, OptionError
 from helm_cli.executors import (
     DEFAULT_RETRIES,
@@ -36,6 +35,7 @@ from helm_cli.executors import (
 from helm_cli.explain.manifest import LineError, ManifestLine, read_manifest, request_files
 from helm_cli.explain.request import ExplainRequest, run_explain
 from helm_cli.loading.load import read_text
+from helm_cli.outputs import check_writable
 from helm_cli.regression.expected import compare, expected_text, parse_expected
 from helm_cli.render.explain import explain_json
 from helm_cli.render.regression import comparison_text

@@ -17,9 +17,9 @@ from helm_cli.benchmarks.sources import cached_plan, library_foils, planner_avai
 from helm_cli.benchmarks.suites import SUITES, discover
 from helm_cli.benchmarks.summary import summarise
 from helm_cli.cli.common import ExitCode, emit_json, handle_errors, json_option, stderr
-from helm_cli.cli.outputs import check_writable
 from helm_cli.errors import OptionError
 from helm_cli.executors import ExecutorSpec
+from helm_cli.outputs import check_writable
 
 DEFAULT_BENCHMARKS = "../shared/benchmarks/ipc"
 

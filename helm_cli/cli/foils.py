@@ -19,7 +19,6 @@ from helm_cli.cli.common import (
     print_error,
     semantics_option,
 )
-from helm_cli.cli.outputs import check_writable, make_folder, write_output
 from helm_cli.cli.plan import STATUS_EXIT, planner_option
 from helm_cli.compiling.compiled import CompiledTask
 from helm_cli.errors import OptionError
@@ -27,6 +26,7 @@ from helm_cli.foils.candidates import PlannerOptions
 from helm_cli.foils.generate import GENERATORS, NEEDS_ROBOT_PLAN, generate_foils, write_foils
 from helm_cli.loading.load import load_task
 from helm_cli.loading.plans import Plan, parse_plan_text, read_plan
+from helm_cli.outputs import check_writable, make_folder, write_output
 from helm_cli.planning.fast_downward import PlannerStatus, find_plan
 from helm_cli.planning.output import check_planner_plan
 from helm_cli.render.foils import foils_json, foils_text

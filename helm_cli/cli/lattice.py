@@ -19,10 +19,10 @@ from helm_cli.cli.common import (
     stdout,
     verbose_option,
 )
-from helm_cli.cli.outputs import check_writable, write_output
 from helm_cli.cli.progress import ProgressLine
 from helm_cli.compiling.compiled import CompiledTask
 from helm_cli.loading.load import load_task
+from helm_cli.outputs import check_writable, write_output
 from helm_cli.render.lattice import lattice_dot, lattice_json, lattice_text
 from helm_cli.semantics.abstract import AbstractChecker
 from helm_cli.semantics.validation import Semantics

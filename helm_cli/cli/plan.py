@@ -5,9 +5,9 @@ from __future__ import annotations
 import click
 
 from helm_cli.cli.common import ExitCode, emit_json, handle_errors, input_file, json_option
-from helm_cli.cli.outputs import check_writable, write_output
 from helm_cli.compiling.compiled import CompiledTask
 from helm_cli.loading.load import load_task
+from helm_cli.outputs import check_writable, write_output
 from helm_cli.planning.fast_downward import DEFAULT_PLANNER, PlannerStatus, find_plan
 from helm_cli.planning.output import check_planner_plan
 from helm_cli.render.planning import plan_json, plan_summary
