@@ -121,6 +121,7 @@ def test_every_command_module_is_in_the_registry() -> None:
         "__init__",
         "common",
         "main",
+        "progress",  # shared helpers of the commands, not commands
     }
     assert {m.rsplit(".", 1)[1] for m in COMMAND_MODULES} == on_disk
     for name in COMMANDS:
@@ -165,7 +166,11 @@ def test_help_lists_every_command() -> None:
 def test_an_unknown_command_is_a_usage_error() -> None:
     result = CliRunner().invoke(cli, ["valdate"])
     assert result.exit_code == 2
-    assert "No such command 'valdate'" in result.output
+    # the project's error format (HelmGroup), listing the registry's commands without loading them
+    error, hint = result.output.splitlines()
+    assert error == "error: no such command 'valdate'"
+    # the suggestion comes from every registered command, loaded or not
+    assert hint == "  hint: did you mean validate? the commands are: " + ", ".join(sorted(COMMANDS))
 
 
 # plain text equals rich's rendering to a pipe ---------------------------------------------

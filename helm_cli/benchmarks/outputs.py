@@ -11,6 +11,8 @@ from helm_cli.benchmarks.plot import PLOT_HINT, plot_available, write_greedy_plo
 from helm_cli.benchmarks.records import RunRecord
 from helm_cli.benchmarks.render import runs_csv, runs_json, table_markdown
 from helm_cli.benchmarks.summary import Row
+from helm_cli.errors import OptionError, SourceLocation
+from helm_cli.outputs import make_folder, write_output
 
 
 @dataclass(frozen=True)
@@ -27,17 +29,24 @@ def write_outputs(
     config: Mapping[str, Any],
     conditions: str,
 ) -> Written:
-    out.mkdir(parents=True, exist_ok=True)
+    make_folder(out)
     files = []
     for name, text in (
         ("table.md", table_markdown(rows, methods, conditions)),
         ("runs.csv", runs_csv(records)),
         ("runs.json", runs_json(records, config)),
     ):
-        (out / name).write_text(text, encoding="utf-8")
+        write_output(out / name, text)  # a full disk is an error, not a traceback
         files.append(out / name)
     if not plot_available():
         return Written(tuple(files), f"greedy.png not written: matplotlib is missing; {PLOT_HINT}")
-    write_greedy_plot(rows, out / "greedy.png")
+    try:
+        write_greedy_plot(rows, out / "greedy.png")
+    except OSError as exc:
+        raise OptionError(
+            f"cannot write: {exc.strerror or exc}",
+            SourceLocation(str(out / "greedy.png")),
+            "check the disk space and the folder's permissions",
+        ) from None
     files.append(out / "greedy.png")
     return Written(tuple(files), "")

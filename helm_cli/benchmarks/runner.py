@@ -39,7 +39,7 @@ class BenchConfig:
     suite: Suite
     foil_sizes: tuple[int, ...]
     methods: tuple[tuple[str, str], ...]
-    timeout: float
+    timeout: float  # seconds per search; 0 means no limit (as explain's --timeout 0)
     seed: int
     out: Path
     plan_source: PlanSource
@@ -228,13 +228,13 @@ def _run_method(
         considered,
         tuple(abstraction.minimal),
         {index[p]: c for p, c in costs.items()},
-        config.timeout,
+        config.timeout or None,  # 0: no limit
     )
     result = METHODS[method](problem, 1, heuristic)
     search = perf_counter() - started
     status = _STATUS[result.status]
     if status is not RunStatus.OPTIMAL and (
-        problem.stop_requested or problem.elapsed() > config.timeout
+        problem.stop_requested or (config.timeout > 0 and problem.elapsed() > config.timeout)
     ):
         status = RunStatus.TIMEOUT
     best = result.explanations[0] if result.explanations else None

@@ -10,7 +10,7 @@ from helm_cli.abstraction.export import MAX_WRITTEN_NODES, NamedNode, nodes_to_w
 from helm_cli.abstraction.lattice import read_lattice
 from helm_cli.abstraction.predicates import check_names
 from helm_cli.abstraction.setup import LatticeChoice, build_lattice
-from helm_cli.abstraction.writer import save, write_abstract
+from helm_cli.abstraction.writer import AbstractFiles, save, write_abstract
 from helm_cli.cli.common import (
     ExitCode,
     emit_json,
@@ -18,12 +18,15 @@ from helm_cli.cli.common import (
     input_file,
     json_option,
     lattice_options,
+    requires,
     semantics_option,
 )
+from helm_cli.cli.progress import ProgressLine
 from helm_cli.compiling.compiled import CompiledTask
-from helm_cli.errors import OptionError
+from helm_cli.errors import OptionError, SourceLocation
 from helm_cli.loading.load import load_task
 from helm_cli.loading.task import Task
+from helm_cli.outputs import check_writable
 from helm_cli.semantics.validation import Semantics
 
 
@@ -46,9 +49,7 @@ from helm_cli.semantics.validation import Semantics
     help=f"With --all and ℙ options: the top K levels only (at most {MAX_WRITTEN_NODES} nodes).",
 )
 @lattice_options
-@click.option(
-    "--out", "out_dir", required=True, type=click.Path(file_okay=False), help="Output folder."
-)
+@click.option("--out", "out_dir", required=True, metavar="DIR", help="Output folder (created).")
 @semantics_option
 @json_option
 @handle_errors
@@ -73,7 +74,6 @@ def abstract_command(
     Under noop, uncertain actions get FOND effects (oneof (and EFFECTS) (and)); under strict the
     deterministic projection is written.
     """
-    task = load_task(domain, problem)
     space = (abstract, abstract_file, abstract_random, seed)
     if not all_nodes and any(x is not None for x in space):
         raise OptionError(
@@ -87,6 +87,11 @@ def abstract_command(
         raise OptionError(
             "give exactly one of --node, --level and --all", None, "e.g. --node have_soil_analysis"
         )
+    requires("--lattice", lattice_file, "--level NAME or --all", level is not None or all_nodes)
+    check_writable(out_dir, "folder", "--out")
+    with ProgressLine() as progress:
+        progress.phase(f"loading {domain} and {problem}")
+        task = load_task(domain, problem)
     if all_nodes:
         compiled = CompiledTask(task)
         lattice = build_lattice(compiled, LatticeChoice(*space, lattice_file))
@@ -110,7 +115,7 @@ def abstract_command(
         hidden = compiled.predicate_names(found.unknown)
         label = f"level {level}"
     files = write_abstract(task, hidden, Semantics(semantics), label)
-    domain_path, problem_path = save(files, Path(out_dir))
+    domain_path, problem_path = _save(files, Path(out_dir))
     if as_json:
         emit_json(
             {
@@ -137,7 +142,7 @@ def _write_all(
     written = []
     for named in nodes:
         files = write_abstract(task, named.unknown, Semantics(semantics), named.label)
-        domain_path, problem_path = save(files, Path(out_dir) / named.folder)
+        domain_path, problem_path = _save(files, Path(out_dir) / named.folder)
         written.append(
             {
                 "name": named.folder,
@@ -162,3 +167,15 @@ def _write_all(
         unknown = ", ".join(entry["unknown"]) or "none"
         click.echo(f"  {entry['name']}/: unknown {unknown}")
     return ExitCode.OK
+
+
+def _save(files: AbstractFiles, folder: Path) -> tuple[Path, Path]:
+    """``save``, with a failure at the end (disk full, folder removed) as bad input, not a bug."""
+    try:
+        return save(files, folder)
+    except OSError as exc:
+        raise OptionError(
+            f"cannot write: {exc.strerror or exc}",
+            SourceLocation(str(exc.filename or folder)),
+            "check the disk space and the folder's permissions",
+        ) from None

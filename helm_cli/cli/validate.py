@@ -16,6 +16,7 @@ from helm_cli.cli.common import (
     semantics_option,
     stdout,
 )
+from helm_cli.cli.progress import ProgressLine
 from helm_cli.compiling.compiled import CompiledTask, compile_plan_file
 from helm_cli.loading.load import load_task
 from helm_cli.render.validation import validation_plain, validation_text, validations_json
@@ -33,12 +34,15 @@ def validate_command(
     domain: str, problem: str, plans: tuple[str, ...], semantics: str, as_json: bool
 ) -> int:
     """Validate plans: exit 0 when all are valid, 1 when some are not, 2 on bad input."""
-    compiled = CompiledTask(load_task(domain, problem))
     mode = Semantics(semantics)
     results = []
-    for path in plans:
-        actions, declared_cost = compile_plan_file(compiled, path)
-        results.append(validate(compiled, actions, mode, path, declared_cost))
+    with ProgressLine() as progress:
+        progress.phase(f"loading {domain} and {problem}")
+        compiled = CompiledTask(load_task(domain, problem))
+        for index, path in enumerate(plans, start=1):
+            progress.phase(f"validating {path} ({index} of {len(plans)})")
+            actions, declared_cost = compile_plan_file(compiled, path)
+            results.append(validate(compiled, actions, mode, path, declared_cost))
     if as_json:
         emit_json(validations_json(results))
     elif plain_stdout():  # the common case in scripts and CI: no rich import, no rendering

@@ -51,6 +51,15 @@ _TYPES: dict[str, tuple[type, ...]] = {
     "foils": (list,),
 }
 KNOWN = frozenset(_REQUEST) | set(_LATTICE) | {"foils", "costs", "cost_model", "id"}
+_FIELDS_HINT = "fields: " + ", ".join(sorted(KNOWN))
+_EXAMPLES = {
+    "foils": '["foil.plan"]',
+    "seed": "0",
+    "k": "1",
+    "conflict_budget": "100000",
+    "timeout": "60",
+    "abstract_random": "0.5",
+}
 _VARIABLE = re.compile(r"\$(?:\{(\w+)\}|(\w+))")
 
 
@@ -97,16 +106,42 @@ def expand(value: str, base: Path, environ: Mapping[str, str]) -> str:
     return str(Path(_VARIABLE.sub(variable, value)).absolute())
 
 
-def parse_line(text: str, base: Path, environ: Mapping[str, str] | None = None) -> ExplainRequest:
+def _field_at(text: str, where: SourceLocation | None, key: str) -> SourceLocation | None:
+    """The column of ``"key"`` in the line, so that an error points at the field."""
+    if where is None:
+        return None
+    column = text.find(f'"{key}"')
+    return SourceLocation(where.file, where.line, column + 1 if column >= 0 else 0)
+
+
+def parse_line(
+    text: str,
+    base: Path,
+    environ: Mapping[str, str] | None = None,
+    where: SourceLocation | None = None,
+) -> ExplainRequest:
+    """One manifest line; ``where`` (the manifest and the line number) locates its errors."""
     environ = os.environ if environ is None else environ
-    data = _object(text)
+    data = _object(text, where)
     data.pop("id", None)
+
+    def expanded(value: str, key: str) -> str:
+        try:
+            return expand(value, base, environ)
+        except OptionError as error:
+            error.location = error.location or _field_at(text, where, key)
+            raise
+
     for key in _PATHS:
         if data.get(key) is not None:
-            data[key] = expand(data[key], base, environ)
+            data[key] = expanded(data[key], key)
     foils = data.pop("foils")
     if any(not isinstance(f, str) for f in foils):
-        raise OptionError("'foils' must be a list of plan files", None, None)
+        raise OptionError(
+            "'foils' must be a list of plan files",
+            _field_at(text, where, "foils"),
+            'e.g. "foils": ["foil1.plan", "foil2.plan"]',
+        )
     lattice = LatticeChoice(
         **{target: data.pop(source) for source, target in _LATTICE.items() if source in data}
     )
@@ -114,38 +149,53 @@ def parse_line(text: str, base: Path, environ: Mapping[str, str] | None = None) 
     cost_model = data.pop("cost_model", "updates")
     try:
         return ExplainRequest(
-            foils=tuple(expand(f, base, environ) for f in foils),
+            foils=tuple(expanded(f, "foils") for f in foils),
             lattice=lattice,
             costs_file=costs,
             cost_model=cost_model,
             **data,
         )
     except TypeError as exc:
-        raise OptionError(f"bad field: {exc}", None, None) from None
+        raise OptionError(f"bad field: {exc}", where, _FIELDS_HINT) from None
 
 
-def _object(text: str) -> dict[str, Any]:
+def _object(text: str, where: SourceLocation | None) -> dict[str, Any]:
     try:
         data = json.loads(text)
     except json.JSONDecodeError as exc:
+        at = SourceLocation(where.file, where.line, exc.colno) if where else None
         raise OptionError(
-            f"not JSON: {exc.msg} at column {exc.colno}", None, "one JSON object per line"
+            f"not JSON: {exc.msg}", at, 'one JSON object per line, e.g. {"domain": "d.pddl", ...}'
         ) from None
     if not isinstance(data, dict):
-        raise OptionError("a manifest line must be a JSON object", None, None)
+        raise OptionError(
+            "a manifest line must be a JSON object",
+            where,
+            'write {"domain": ..., "problem": ..., "foils": [...]} on each line',
+        )
     unknown = sorted(set(data) - KNOWN)
     if unknown:
         raise OptionError(
-            f"unknown field(s): {', '.join(unknown)}", None, f"fields: {', '.join(sorted(KNOWN))}"
+            f"unknown field(s): {', '.join(unknown)}",
+            _field_at(text, where, unknown[0]),
+            _FIELDS_HINT,
         )
     for key in ("domain", "problem", "foils"):
         if key not in data:
-            raise OptionError(f"missing field '{key}'", None, None)
+            raise OptionError(
+                f"missing field '{key}'",
+                where,
+                "every line needs domain, problem and foils (a list of plan files)",
+            )
     for key, value in data.items():
         wanted = _TYPES.get(key)
         if value is not None and wanted is not None and not _is(value, wanted):
             names = " or ".join(t.__name__ for t in wanted)
-            raise OptionError(f"field '{key}' must be {names}, got {value!r}", None, None)
+            raise OptionError(
+                f"field '{key}' must be {names}, got {value!r}",
+                _field_at(text, where, key),
+                f'e.g. "{key}": {_EXAMPLES.get(key, "...")}',
+            )
     return data
 
 
@@ -163,11 +213,11 @@ def read_manifest(path: str, environ: Mapping[str, str] | None = None) -> tuple[
     """Every request line, in order; blank lines and ``#`` comments are skipped."""
     base = Path(path).resolve().parent
     lines = []
-    for number, text in enumerate(read_text(path).splitlines(), start=1):
+    for number, text in enumerate(read_text(path, "manifest").splitlines(), start=1):
         if not text.strip() or text.lstrip().startswith("#"):
             continue
         try:
-            request = parse_line(text, base, environ)
+            request = parse_line(text, base, environ, SourceLocation(path, number))
         except HelmError as error:
             if error.location is None:
                 error.location = SourceLocation(path, number)

@@ -13,7 +13,7 @@ import re
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
-from helm_cli.errors import PDDLSemanticError, PlanFormatError, SourceLocation
+from helm_cli.errors import PDDLSemanticError, PlanFormatError, SourceLocation, excerpt
 from helm_cli.loading.load import read_text
 from helm_cli.loading.task import ActionSchema, Task, atom_text
 
@@ -77,7 +77,7 @@ def parse_line(raw: str, number: int, file: str) -> tuple[PlanStep | None, float
     if match is None:
         column = len(code) - len(code.lstrip()) + 1
         raise PlanFormatError(
-            f"expected a plan step '(action arg ...)', found {code.strip()!r}",
+            f"expected a plan step '(action arg ...)', found {excerpt(code.strip())!r}",
             SourceLocation(file, number, column),
             "one ground action per line in parentheses; ';' starts a comment",
         )
@@ -96,7 +96,7 @@ def parse_line(raw: str, number: int, file: str) -> tuple[PlanStep | None, float
 
 
 def read_plan(path: str | Path) -> Plan:
-    return parse_plan_text(read_text(path), str(path))
+    return parse_plan_text(read_text(path, "plan"), str(path))
 
 
 def check_plan(task: Task, plan: Plan) -> None:

@@ -6,7 +6,7 @@ from typing import TYPE_CHECKING, Any
 
 from helm_cli.abstraction.consistency import FoilStatus
 from helm_cli.explain.request import ExplainReport
-from helm_cli.render import Segments, number, plain
+from helm_cli.render import LIMIT, Segments, listing, node_label, number, plain, short_name
 from helm_cli.render.validation import validation_json
 
 if TYPE_CHECKING:
@@ -62,6 +62,8 @@ def explain_json(report: ExplainReport) -> dict[str, Any]:
         "minimal_abstraction_set": [
             {"name": name, "unknown": list(unknown)} for name, unknown in report.models
         ],
+        "user": report.request.user,
+        "warnings": list(report.abstraction.warnings),
         "method": report.request.method,
         "heuristic": report.request.heuristic or None,
         "optimal": bool(search and search.optimal),
@@ -73,10 +75,32 @@ def explain_json(report: ExplainReport) -> dict[str, Any]:
     }
 
 
-def explain_lines(report: ExplainReport) -> Segments:
+def _models_line(report: ExplainReport, verbose: bool, code: bool = False) -> str:
+    known_all = report.predicates
+    labels = []
+    for name, unknown in report.models:
+        shown = [f"`{p}`" for p in unknown] if code else list(unknown)
+        known = [p for p in known_all if p not in unknown]
+        labels.append(node_label(name, shown, known, verbose))
+    if report.user_model is not None:
+        name, unknown = report.user_model
+        shown = [f"`{p}`" for p in unknown] if code else list(unknown)
+        return f"the user's model (--user): {node_label(name, shown, (), verbose)}"
+    return f"minimal abstraction set: {listing(labels, verbose, 'models') or 'empty'}"
+
+
+def _why(steps: tuple[str, ...], verbose: bool) -> tuple[list[str], int]:
+    if verbose or len(steps) <= LIMIT:
+        return list(steps), 0
+    return list(steps[:LIMIT]), len(steps) - LIMIT
+
+
+def explain_lines(report: ExplainReport, verbose: bool = False) -> Segments:
     """The text report, one (line, rich style) per line: rich renders them on a terminal, the
     plain path joins them (rich prints exactly the characters to a pipe)."""
     parts: Segments = []
+    for warning in report.abstraction.warnings:
+        parts.append((f"warning: {warning}", "yellow"))
     if report.plan is not None:
         parts.append(
             (
@@ -116,20 +140,20 @@ def explain_lines(report: ExplainReport) -> Segments:
         for f in e.failures:
             parts.append(
                 (
-                    f"  {f.foil} now fails for {f.model}:",
+                    f"  {f.foil} now fails for {short_name(f.model)}:",
                     "green" if f.verdict.value == "invalid" else "red",
                 )
             )
-            for step in f.blocked_steps:
+            shown, more = _why(f.blocked_steps, verbose)
+            for step in shown:
                 parts.append((f"    {step}", ""))
+            if more:
+                parts.append((f"    ... and {more} more blocked steps (--verbose lists them)", ""))
             for goal in f.unreachable_goals:
                 parts.append((f"    goal {goal} cannot be reached", ""))
             if not f.blocked_steps and not f.unreachable_goals:
                 parts.append((f"    {f.reason}", ""))
-    models = "; ".join(
-        f"{name} (unknown: {', '.join(unknown) or 'nothing'})" for name, unknown in report.models
-    )
-    parts.append((f"\nminimal abstraction set: {models or 'empty'}", ""))
+    parts.append((f"\n{_models_line(report, verbose)}", ""))
     if report.search is not None:
         s = report.search
         proof = "optimal (proven)" if s.optimal else "not proven optimal"
@@ -141,20 +165,23 @@ def explain_lines(report: ExplainReport) -> Segments:
     return parts
 
 
-def explain_text(report: ExplainReport) -> RenderableType:
+def explain_text(report: ExplainReport, verbose: bool = False) -> RenderableType:
     from rich.console import Group
     from rich.text import Text
 
-    return Group(*(Text(line, style=style) for line, style in explain_lines(report)))
+    return Group(*(Text(line, style=style) for line, style in explain_lines(report, verbose)))
 
 
-def explain_plain(report: ExplainReport) -> str:
-    """What ``console.print(explain_text(report))`` writes to a pipe."""
-    return "".join(plain([(line, "")]) + "\n" for line, _ in explain_lines(report))
+def explain_plain(report: ExplainReport, verbose: bool = False) -> str:
+    """What ``console.print(explain_text(report, verbose))`` writes to a pipe."""
+    return "".join(plain([(line, "")]) + "\n" for line, _ in explain_lines(report, verbose))
 
 
-def explain_markdown(report: ExplainReport) -> str:
+def explain_markdown(report: ExplainReport, verbose: bool = False) -> str:
     lines = [f"# Explanations for `{report.request.problem}`", ""]
+    lines += [f"> warning: {w}" for w in report.abstraction.warnings]
+    if report.abstraction.warnings:
+        lines.append("")
     for rank, e in enumerate(report.explanations, start=1):
         ex = e.explanation
         lines += [
@@ -165,16 +192,14 @@ def explain_markdown(report: ExplainReport) -> str:
         lines += [f"- `{u.name}`: {u.sentence()}" for u in e.updates]
         lines.append("")
         for f in e.failures:
+            shown, more = _why(f.blocked_steps, verbose)
+            if more:
+                shown.append(f"and {more} more blocked steps (--verbose lists them)")
             why = (
-                "; ".join(
-                    [
-                        *f.blocked_steps,
-                        *(f"goal {g} cannot be reached" for g in f.unreachable_goals),
-                    ]
-                )
+                "; ".join([*shown, *(f"goal {g} cannot be reached" for g in f.unreachable_goals)])
                 or f.reason
             )
-            lines.append(f"- **{f.foil}** now fails for {f.model}: {why}")
+            lines.append(f"- **{f.foil}** now fails for {short_name(f.model)}: {why}")
         lines.append("")
     excluded_foils = [f for f in report.abstraction.foils if f.status is not FoilStatus.CONSIDERED]
     if excluded_foils:
@@ -183,11 +208,8 @@ def explain_markdown(report: ExplainReport) -> str:
             + [f"- `{f.foil}`: {f.status.value}: {f.reason}" for f in excluded_foils]
             + [""]
         )
-    models = "; ".join(
-        f"{name} (unknown: {', '.join(f'`{p}`' for p in unknown) or 'nothing'})"
-        for name, unknown in report.models
-    )
-    lines += [f"Minimal abstraction set: {models or 'empty'}.", ""]
+    line = _models_line(report, verbose, code=True)
+    lines += [line[:1].upper() + line[1:] + ".", ""]
     if report.search:
         lines.append(
             f"Method `{report.search.method}`, "
