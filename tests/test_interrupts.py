@@ -99,23 +99,26 @@ def test_ctrl_c_while_loading_without_a_terminal(tmp_path: Path) -> None:
 
 
 def slow_instance(folder: Path) -> tuple[Path, Path, list[Path], str]:
-    """Two foils: one refuted by {r} (cost 5) or {s, t} (2 + 2), the other only by all of
-    q1..qN (2 each). Optimum {s, t, q1..qN}; greedy takes r first (the only single predicate
-    that refutes anything) and returns {r, q1..qN}; every relevant predicate costs 4 more."""
+    """Two foils: one refuted by {r} (cost 7) or {s, t, u} (2 + 2 + 2), the other only by all
+    of q1..qN (2 each). Optimum {s, t, u, q1..qN}; greedy takes r first (the only single
+    predicate that refutes anything; no pair does, so its §5 pair lookahead finds nothing) and
+    returns {r, q1..qN}; every relevant predicate costs 6 more."""
     qs = [f"q{i}" for i in range(1, N + 1)]
     actions = [
         "(:action set-r :parameters () :precondition (ready) :effect (r))",
         "(:action clear-r :parameters () :precondition (r) :effect (not (r)))",
-        "(:action prepare :parameters () :precondition (ready) :effect (and (s) (t)))",
+        "(:action drop-r :parameters () :precondition (ready) :effect (not (r)))",
+        "(:action prepare :parameters () :precondition (ready) :effect (and (s) (t) (u)))",
         "(:action open-a :parameters () :precondition (and (r) (s)) :effect (g))",
         "(:action open-b :parameters () :precondition (and (r) (t)) :effect (g))",
+        "(:action open-c :parameters () :precondition (and (r) (u)) :effect (g))",
         "(:action make-g :parameters () :precondition (and) :effect (g))",
         "(:action make-h :parameters () :precondition (and) :effect (h))",
     ]
     for q in qs:
         actions.append(f"(:action set-{q} :parameters () :precondition (ready) :effect ({q}))")
         actions.append(f"(:action use-{q} :parameters () :precondition ({q}) :effect (h))")
-    predicates = " ".join(f"({p})" for p in ["r", "s", "t", "g", "h", "ready", *qs])
+    predicates = " ".join(f"({p})" for p in ["r", "s", "t", "u", "g", "h", "ready", *qs])
     domain = folder / "slow-domain.pddl"
     domain.write_text(
         f"(define (domain slow)\n (:requirements :strips)\n (:predicates {predicates})\n "
@@ -129,10 +132,10 @@ def slow_instance(folder: Path) -> tuple[Path, Path, list[Path], str]:
         encoding="utf-8",
     )
     gates = folder / "gates.plan"
-    gates.write_text("(open-a)\n(open-b)\n(make-h)\n", encoding="utf-8")
+    gates.write_text("(open-a)\n(open-b)\n(open-c)\n(make-h)\n", encoding="utf-8")
     counter = folder / "counter.plan"
     counter.write_text("(make-g)\n" + "".join(f"(use-{q})\n" for q in qs), encoding="utf-8")
-    return domain, problem, [gates, counter], ",".join(["r", "s", "t", *qs])
+    return domain, problem, [gates, counter], ",".join(["r", "s", "t", "u", *qs])
 
 
 @pytest.mark.parametrize("method", ["blind", "astar"])
@@ -152,12 +155,12 @@ def test_ctrl_c_during_search_returns_greedys_explanation(tmp_path: Path, method
     # the progress line: what is done, elapsed time, checks so far, best cost found
     line = re.search(r"searching \(\w+\) · \d+\.\d s · [\d,]+ checks · best cost (\d+)", shown)
     assert line is not None, shown
-    assert int(line[1]) == 5 + 2 * N  # greedy's, found before the search proper started
+    assert int(line[1]) == 7 + 2 * N  # greedy's, found before the search proper started
     doc = json.loads(out)  # stdout holds the JSON document only, progress went to the terminal
     assert doc["stopped"] is True and doc["optimal"] is False
     [best] = doc["explanations"]
     assert best["predicates"] == ["r", *(f"q{i}" for i in range(1, N + 1))]  # greedy's
-    assert best["cost"] == 5 + 2 * N  # the optimum is 4 + 2N; every relevant predicate 9 + 2N
+    assert best["cost"] == 7 + 2 * N  # the optimum is 6 + 2N; every relevant predicate 13 + 2N
     assert "greedy's explanation" in doc["message"]
     assert "--method ihs" in doc["message"]
     assert all(f["verdict"] == "invalid" for f in best["foils"])
@@ -169,7 +172,7 @@ def test_same_instance_is_solved_by_ihs_and_greedy_gives_the_incumbent() -> None
 
     with tempfile.TemporaryDirectory() as folder:
         domain, problem, foils, predicates = slow_instance(Path(folder))
-        for method, cost, optimal in (("ihs", 4 + 2 * N, True), ("greedy", 5 + 2 * N, False)):
+        for method, cost, optimal in (("ihs", 6 + 2 * N, True), ("greedy", 7 + 2 * N, False)):
             result = run(
                 "explain",
                 domain,
