@@ -22,7 +22,7 @@ from typing import TYPE_CHECKING, Any, ParamSpec, Protocol, TypeVar
 import click
 
 from helm_cli.errors import HelmError, OptionError, SourceLocation, excerpt
-from helm_cli.semantics.validation import Semantics
+from helm_cli.semantics import Semantics
 
 if TYPE_CHECKING:
     from types import FrameType

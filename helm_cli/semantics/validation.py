@@ -14,13 +14,7 @@ from enum import Enum
 
 from helm_cli.compiling.compiled import CompiledTask, GroundAction
 from helm_cli.loading.task import literal_text
-
-
-class Semantics(Enum):
-    """What happens to an action whose precondition does not hold (SEMANTICS.md §1)."""
-
-    NOOP = "noop"  # the paper's: the state stays as it is
-    STRICT = "strict"  # PDDL/VAL: the plan fails at that step
+from helm_cli.semantics import Semantics as Semantics  # re-exported: its home before
 
 
 class PlanStatus(Enum):
