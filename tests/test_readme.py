@@ -12,7 +12,7 @@ from pathlib import Path
 
 import pytest
 
-from helm_cli.cli.main import cli
+from helm_cli.cli.main import COMMANDS, load_command
 from tests.conftest import benchmarks_root
 
 REPO = Path(__file__).resolve().parent.parent
@@ -103,17 +103,15 @@ def _section(name: str) -> str:
     return match.group(1)
 
 
-@pytest.mark.parametrize("name", sorted(cli.commands))
+@pytest.mark.parametrize("name", sorted(COMMANDS))
 def test_synopsis_names_every_option(name: str) -> None:
     synopsis = _section(name)
-    command = cli.commands[name]
+    command = load_command(name)
     for param in command.params:
         if not param.opts or not param.opts[0].startswith("-") or param.name == "help":
             continue
-        if set(param.opts) & P_OPTIONS:
+        named = any(re.search(rf"(?<![\w-]){re.escape(o)}\b", synopsis) for o in param.opts)
+        if set(param.opts) & P_OPTIONS and not named:
             assert "ℙ options" in synopsis, name
             continue
-        assert any(re.search(rf"(?<![\w-]){re.escape(o)}\b", synopsis) for o in param.opts), (
-            name,
-            param.opts,
-        )
+        assert named, (name, param.opts)
