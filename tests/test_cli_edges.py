@@ -301,7 +301,7 @@ def test_long_lists_are_summarised_and_verbose_lists_all(tmp_path: Path) -> None
     assert len(re.findall(r"^ {4}step \d+ \(use-q\d+\)", full, re.MULTILINE)) == N
     assert "more blocked steps" not in full
     top = re.search(r"minimal abstraction set: (.*)", short)
-    assert top and "top (knows none of ℙ: r, s, t," in top[1] and "and 17 more" in top[1]
+    assert top and "top (knows none of ℙ: r, s, t," in top[1] and "and 18 more" in top[1]
     assert f"q{N}" in re.search(r"minimal abstraction set: (.*)", full)[1]  # type: ignore[index]
 
 

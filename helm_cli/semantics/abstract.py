@@ -5,14 +5,18 @@ preconditions, effects, the initial state and the goal; an action whose precondi
 ``Λ`` is *uncertain*: under ``noop`` it may have applied or not ("all effects or none").
 
 Exactness without blowing up: beliefs (sets of reachable states) grow exponentially with the
-number of uncertain steps, so validity is decided in three stages, each exact when it answers:
+number of uncertain steps, so validity is decided in stages, each exact when it answers, on the
+plan's backward cone of influence (:meth:`AbstractChecker.cone`: the steps whose effects reach
+an atom the goal, or a later step that matters, reads; the others cannot change the verdict):
 
 1. a three-valued pass (certainly true / certainly false / unknown per atom) — an
    over-approximation of the reachable states: a goal literal certainly false proves
    invalidity, every goal literal certainly true proves validity;
-2. one witness execution (apply every uncertain step that can apply) — reaching the goal proves
-   validity;
-3. a SAT encoding with one "fired" variable per uncertain step, linear in the plan's length,
+2. two witness executions (every uncertain step that can apply fires; none does) — reaching
+   the goal proves validity;
+3. exact belief tracking, each state cut to the atoms that still matter, given up past
+   ``belief_limit`` states;
+4. a SAT encoding with one "fired" variable per uncertain step, linear in the plan's length,
    solved with `python-sat` under a conflict budget; a budget that runs out gives
    ``UNDECIDED``, never a guess.
 
