@@ -22,10 +22,13 @@ $(VENV)/.test: pyproject.toml | $(BIN)/python
 	$(BIN)/python -m pip install -q -e '.[test,planners]'
 	touch $@ $(VENV)/.base
 
-# dev extras: test extras plus the optional GPL planners (separate processes, via unified-planning)
-install: pyproject.toml | $(BIN)/python
+# dev extras: test extras, the optional GPL planners (separate processes, via unified-planning),
+# Dask's distributed and matplotlib
+$(VENV)/.dev: pyproject.toml | $(BIN)/python
 	$(BIN)/python -m pip install -q -e '.[dev]'
-	touch $(VENV)/.test $(VENV)/.base
+	touch $@ $(VENV)/.test $(VENV)/.base
+
+install: $(VENV)/.dev
 
 demo: $(VENV)/.base
 	$(BIN)/helm-cli demo
@@ -42,12 +45,12 @@ pytest: $(VENV)/.test
 
 test: lint types pytest
 
-bench: $(VENV)/.test
+bench: $(VENV)/.dev
 	$(BIN)/pytest benchmarks --benchmark-enable --benchmark-only --benchmark-columns=min,median,mean,ops,rounds -p no:randomly
 	$(MAKE) bench-paper
 
 # the HELM paper's table (helm-cli bench --suite paper): bench-out/table.md, runs.csv/json, greedy.png
-bench-paper: $(VENV)/.base
+bench-paper: $(VENV)/.dev
 	$(BIN)/helm-cli bench --suite paper --jobs 2 --plans tests/data/plans --out bench-out
 
 fmt: $(VENV)/.test
