@@ -74,6 +74,19 @@ class OptionError(HelmError):
     kind = "option"
 
 
+class PDDLWarning(UserWarning):
+    """Input helm-cli accepts as Fast Downward and VAL do, though the PDDL texts forbid it; the
+    CLI prints ``warning: FILE:LINE:COL: message`` on stderr (never on a --json stdout)."""
+
+    def __init__(self, message: str, location: SourceLocation) -> None:
+        super().__init__(message)
+        self.message = message
+        self.location = location
+
+    def __str__(self) -> str:
+        return f"{self.location}: {self.message}"
+
+
 def locate(text: str, file: str, needle: str) -> SourceLocation:
     """The first place ``needle`` occurs in ``text`` (TOML and YAML parsers give no positions)."""
     for number, line in enumerate(text.splitlines(), start=1):

@@ -8,6 +8,7 @@ to pass, the file the error must point into, a substring of the message and the 
 
 from __future__ import annotations
 
+import json
 import subprocess
 import sys
 from dataclasses import dataclass
@@ -183,9 +184,6 @@ CASES: dict[str, Case] = {
     "type-cycle": domain(
         "domain-type-cycle.pddl", "cyclic type hierarchy: rover -> waypoint -> rover", "5:22"
     ),
-    "missing-requirement": domain(
-        "domain-missing-requirement.pddl", "missing requirement ':typing'", "3:3"
-    ),
     # duplicates
     "duplicate-predicate": domain(
         "domain-duplicate-predicate.pddl",
@@ -213,22 +211,6 @@ CASES: dict[str, Case] = {
         "3:12",
     ),
     # unsupported features
-    "unsupported-forall": domain(
-        "domain-unsupported-forall.pddl",
-        "'forall' is not supported (:universal-preconditions)",
-        "32:24",
-    ),
-    "unsupported-exists": domain(
-        "domain-unsupported-exists.pddl",
-        "'exists' is not supported (:existential-preconditions)",
-        "25:24",
-    ),
-    "unsupported-or": domain(
-        "domain-unsupported-or.pddl", "'or' is not supported (:disjunctive-preconditions)", "31:24"
-    ),
-    "unsupported-when": domain(
-        "domain-unsupported-when.pddl", "'when' is not supported (:conditional-effects)", "32:51"
-    ),
     "unsupported-numeric-comparison": domain(
         "domain-unsupported-numeric-comparison.pddl",
         "'<' is not supported (:numeric-fluents)",
@@ -249,20 +231,29 @@ CASES: dict[str, Case] = {
         "'increase' of a fluent other than total-cost is not supported (:numeric-fluents)",
         "21:18",
     ),
-    "unsupported-negated-and": domain(
-        "domain-unsupported-negated-and.pddl",
-        "negation of a conjunction is not supported (:disjunctive-preconditions)",
-        "31:53",
-    ),
     "unsupported-timed-literal": problem(
         "problem-unsupported-timed-literal.pddl",
         "'at' is not supported (:timed-initial-literals)",
         "11:5",
     ),
-    "unsupported-forall-goal": problem(
-        "problem-unsupported-forall-goal.pddl",
-        "'forall' is not supported (:universal-preconditions)",
-        "17:15",
+    # the same checks inside ADL formulas and effects
+    "adl-undeclared-predicate-forall": domain(
+        "domain-adl-undeclared-predicate-forall.pddl",
+        "undeclared predicate 'parked' in action 'drop'",
+        "32:60",
+    ),
+    "adl-unscoped-variable": domain(
+        "domain-adl-unscoped-variable.pddl", "undeclared variable '?o' in action 'drop'", "31:46"
+    ),
+    "adl-type-mismatch-when": domain(
+        "domain-adl-type-mismatch-when.pddl",
+        "argument 1 of 'at' in action 'drop' is '?s' of type sample, but 'at' expects rover",
+        "32:73",
+    ),
+    "adl-wrong-arity-forall-effect": domain(
+        "domain-adl-wrong-arity-forall-effect.pddl",
+        "predicate 'stored' takes 1 argument(s), 2 given in action 'drop'",
+        "32:90",
     ),
     # plans
     "plan-unknown-action": plan("plan-unknown-action.plan", "step 2: unknown action 'fly'", "3:2"),
@@ -294,6 +285,78 @@ CASES: dict[str, Case] = {
         message="step 2: the cost (distance hill crater) of 'move' has no value in "
         "problem-missing-cost-value.pddl",
         where="3:1",
+    ),
+}
+
+
+@dataclass(frozen=True)
+class Accepted:
+    """A file that earlier versions refused and that now loads: ADL, or an IPC quirk that Fast
+    Downward and VAL read; the warnings it must give (``LINE:COL`` and a message substring)."""
+
+    domain: str = BASE_DOMAIN
+    problem: str = BASE_PROBLEM
+    warnings: tuple[tuple[str, str, str], ...] = ()  # (file, LINE:COL, message substring)
+
+
+def _warn(file: str, where: str, requirement: str) -> tuple[str, str, str]:
+    return (file, where, f"requirement '{requirement}' is used but not declared")
+
+
+ACCEPTED: dict[str, Accepted] = {
+    "forall": Accepted(
+        domain="domain-unsupported-forall.pddl",
+        warnings=(_warn("domain-unsupported-forall.pddl", "32:24", ":universal-preconditions"),),
+    ),
+    "exists": Accepted(
+        domain="domain-unsupported-exists.pddl",
+        warnings=(
+            _warn("domain-unsupported-exists.pddl", "25:24", ":existential-preconditions"),
+        ),
+    ),
+    "or": Accepted(
+        domain="domain-unsupported-or.pddl",
+        warnings=(_warn("domain-unsupported-or.pddl", "31:24", ":disjunctive-preconditions"),),
+    ),
+    "when": Accepted(
+        domain="domain-unsupported-when.pddl",
+        warnings=(_warn("domain-unsupported-when.pddl", "32:51", ":conditional-effects"),),
+    ),
+    "negated-and": Accepted(
+        domain="domain-unsupported-negated-and.pddl",
+        warnings=(
+            _warn("domain-unsupported-negated-and.pddl", "31:53", ":disjunctive-preconditions"),
+        ),
+    ),
+    "forall-goal": Accepted(
+        problem="problem-unsupported-forall-goal.pddl",
+        warnings=(
+            _warn("problem-unsupported-forall-goal.pddl", "17:15", ":universal-preconditions"),
+        ),
+    ),
+    "type-under-two-parents": Accepted(
+        domain="domain-quirk-two-parents.pddl",
+        warnings=(
+            (
+                "domain-quirk-two-parents.pddl",
+                "4:42",
+                "type 'rover' is listed under a second parent; helm-cli keeps its first parent",
+            ),
+        ),
+    ),
+    "object-redeclared": Accepted(
+        domain="domain-quirk-object-redeclared.pddl",
+        warnings=(
+            (
+                "domain-quirk-object-redeclared.pddl",
+                "4:11",
+                "'object' is the root type and is listed again",
+            ),
+        ),
+    ),
+    "undeclared-typing": Accepted(
+        domain="domain-missing-requirement.pddl",
+        warnings=(_warn("domain-missing-requirement.pddl", "4:3", ":typing"),),
     ),
 }
 
@@ -330,8 +393,27 @@ def test_error_case(case: Case) -> None:
     _check_error_output(result.stderr, case)
 
 
+@pytest.mark.parametrize("case", list(ACCEPTED.values()), ids=list(ACCEPTED))
+def test_accepted_case(case: Accepted) -> None:
+    """Loads (exit 0 or 1: the plan's verdict), with exactly the expected warnings on stderr,
+    none on a --json stdout, which stays one JSON document."""
+    args = ["validate", _path(case.domain), _path(case.problem), _path(BASE_PLAN)]
+    result = CliRunner().invoke(cli, args)
+    assert result.exit_code in (0, 1), result.output
+    lines = result.stderr.splitlines()
+    expected = [f"warning: {_path(f)}:{where}: " for f, where, _ in case.warnings]
+    assert len(lines) == len(expected), result.stderr
+    for line, prefix, (_, _, message) in zip(lines, expected, case.warnings, strict=True):
+        assert line.startswith(prefix), line
+        assert message in line, line
+    as_json = CliRunner().invoke(cli, [*args, "--json"])
+    assert json.loads(as_json.stdout)["plans"]
+    assert "warning" not in as_json.stdout
+
+
 def test_every_corpus_file_has_a_case() -> None:
     used = {name for case in CASES.values() for name in case.files()}
+    used |= {name for case in ACCEPTED.values() for name in (case.domain, case.problem)}
     on_disk = {p.name for p in ERRORS.iterdir() if p.is_file()}
     assert on_disk - used == set()
     assert len(on_disk - {BASE_DOMAIN, BASE_PROBLEM, BASE_PLAN}) >= 30
@@ -386,3 +468,43 @@ def test_all_ipc_problems_load(ipc: Path) -> None:
             task = load_task(ipc / name / "domain.pddl", path)
             assert task.problem.goal, path
     assert _tracebacklimit() == before
+
+
+def _adl_root() -> Path | None:
+    import os
+
+    explicit = os.environ.get("HELM_BENCHMARKS_ADL")
+    if explicit:
+        return Path(explicit)
+    ipc = Path(os.environ.get("HELM_BENCHMARKS", str(REPO.parent / "shared/benchmarks/ipc")))
+    if not ipc.is_absolute():
+        ipc = REPO / ipc
+    return ipc.parent / "ipc-adl"
+
+
+ADL_DOMAINS = (
+    "airport-adl",
+    "assembly",
+    "miconic-fulladl",
+    "openstacks-opt08-adl",
+    "schedule",
+    "trucks",
+)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ADL_DOMAINS)
+def test_all_ipc_adl_problems_load(name: str) -> None:
+    import warnings
+
+    root = _adl_root()
+    if root is None or not (root / name).is_dir():
+        pytest.skip(f"ADL benchmarks not found at {root} (set HELM_BENCHMARKS_ADL)")
+    problems = sorted(p for p in (root / name).glob("*.pddl") if p.name != "domain.pddl")
+    assert len(problems) == 12
+    for path in problems:
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")  # these files need no quirk: no warning either
+            task = load_task(root / name / "domain.pddl", path)
+        assert task.problem.goal or task.problem.goal_condition is not None
+        assert task.adl

@@ -6,6 +6,7 @@ import functools
 import json
 import sys
 import traceback
+import warnings
 from collections.abc import Callable
 from enum import IntEnum
 from typing import Any, ParamSpec, TypeVar
@@ -13,7 +14,7 @@ from typing import Any, ParamSpec, TypeVar
 import click
 from rich.console import Console
 
-from helm_cli.errors import HelmError
+from helm_cli.errors import HelmError, PDDLWarning
 from helm_cli.semantics.validation import Semantics
 
 P = ParamSpec("P")
@@ -49,13 +50,24 @@ def report_error(error: HelmError) -> None:
         click.echo(f"  hint: {error.hint}", err=True)
 
 
+def _show_warning(message: Warning | str, category: type[Warning], *_: Any, **__: Any) -> None:
+    """``warning: FILE:LINE:COL: ...``, one line on stderr; other warnings as Python shows them."""
+    if isinstance(message, PDDLWarning):
+        click.echo(f"warning: {message}", err=True)
+    else:
+        click.echo(warnings.formatwarning(message, category, "", 0).strip(), err=True)
+
+
 def handle_errors(command: Callable[P, int]) -> Callable[P, None]:
     """Turn a command's return value into its exit code and HelmErrors into exit 2."""
 
     @functools.wraps(command)
     def wrapper(*args: P.args, **kwargs: P.kwargs) -> None:
         try:
-            code = command(*args, **kwargs)
+            with warnings.catch_warnings():
+                warnings.simplefilter("always", PDDLWarning)
+                warnings.showwarning = _show_warning
+                code = command(*args, **kwargs)
         except HelmError as error:
             report_error(error)
             sys.exit(ExitCode.BAD_INPUT)

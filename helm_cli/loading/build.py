@@ -8,24 +8,32 @@ user's file, found through the positioned S-expression tree.
 from __future__ import annotations
 
 import copy
-from collections.abc import Iterable, Iterator
+from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass
 from typing import Any
 
-from helm_cli.errors import PDDLSemanticError, SourceLocation
+from helm_cli.errors import PDDLSemanticError, SourceLocation, UnsupportedError
+from helm_cli.loading.normalise import OBJECT_ALIAS
 from helm_cli.loading.sexpr import SList, Token, find_token
 from helm_cli.loading.structure import typed_items
 from helm_cli.loading.task import (
     ROOT_TYPE,
     ActionSchema,
+    AtomFormula,
     AtomSchema,
+    ConditionalEffect,
     CostTerm,
     Domain,
     EqualitySchema,
+    Formula,
     GroundAtom,
+    ImplyFormula,
+    JunctionFormula,
     LiteralSchema,
+    NotFormula,
     PredicateSig,
     Problem,
+    QuantifiedFormula,
     TypedName,
     is_subtype,
 )
@@ -98,8 +106,22 @@ class Locator:
 
 
 def _types_of(term: Any) -> tuple[str, ...]:
-    tags = sorted(str(t) for t in getattr(term, "type_tags", ()) or ())
-    return tuple(tags) if tags else (ROOT_TYPE,)
+    tags = sorted(
+        ROOT_TYPE if str(t) == OBJECT_ALIAS else str(t)
+        for t in getattr(term, "type_tags", ()) or ()
+    )
+    return tuple(dict.fromkeys(tags)) if tags else (ROOT_TYPE,)
+
+
+Resolver = Callable[[Any, dict[str, tuple[str, ...]]], tuple[str, tuple[str, ...]]]
+
+
+def _is_literal(part: Any) -> bool:
+    from pddl.logic.base import Not
+    from pddl.logic.predicates import EqualTo, Predicate
+
+    inner = part.argument if isinstance(part, Not) else part
+    return isinstance(inner, Predicate | EqualTo)
 
 
 class _AllOrNothing:
@@ -125,12 +147,47 @@ def _flatten_and(formula: Any, all_or_nothing: bool = False) -> Iterator[Any]:
         yield formula
 
 
+class _Effects:
+    """Effects collected while walking an action's :effect: unconditional literals, and one
+    conditional effect per (quantified variables, condition) in order of first appearance."""
+
+    def __init__(self) -> None:
+        self.plain: list[tuple[AtomSchema, bool]] = []
+        self.groups: dict[
+            tuple[tuple[TypedName, ...], Formula | None], list[tuple[AtomSchema, bool]]
+        ] = {}
+        self.cost: CostTerm | None = None
+
+    def add(
+        self,
+        bound: tuple[TypedName, ...],
+        condition: Formula | None,
+        atom: AtomSchema,
+        positive: bool,
+    ) -> None:
+        if not bound and condition is None:
+            self.plain.append((atom, positive))
+        else:
+            self.groups.setdefault((bound, condition), []).append((atom, positive))
+
+    def conditional(self) -> Iterator[ConditionalEffect]:
+        for (bound, condition), literals in self.groups.items():
+            yield ConditionalEffect(
+                bound,
+                condition,
+                tuple(dict.fromkeys(a for a, p in literals if p)),
+                tuple(dict.fromkeys(a for a, p in literals if not p)),
+            )
+
+
 class DomainBuilder:
     def __init__(self, ast: Any, locator: Locator) -> None:
         self.ast = ast
         self.loc = locator
         self.parent: dict[str, str] = {
-            str(k): (str(v) if v is not None else ROOT_TYPE) for k, v in (ast.types or {}).items()
+            str(k): (str(v) if v is not None and str(v) != OBJECT_ALIAS else ROOT_TYPE)
+            for k, v in (ast.types or {}).items()
+            if str(k) != OBJECT_ALIAS
         }
         self.predicates: dict[str, PredicateSig] = {}
         self.constants = {
@@ -211,31 +268,33 @@ class DomainBuilder:
         variables = {f"?{p.name}": p.types for p in params}
         pre: list[LiteralSchema] = []
         equalities: list[EqualitySchema] = []
+        conditions: list[Formula] = []
+        resolve = self._action_resolver(name, scope)
+        context = f"action '{name}'"
         for part in _flatten_and(action.precondition):
+            if not _is_literal(part):
+                conditions.append(self.formula(part, context, scope, variables, resolve))
+                continue
             literal = self._literal(part, name, scope, variables, "precondition")
             if isinstance(literal, EqualitySchema):
                 equalities.append(literal)
             else:
                 pre.append(literal)
-        add: list[AtomSchema] = []
-        delete: list[AtomSchema] = []
-        cost: CostTerm | None = None
+        effects = _Effects()
         nondeterministic = False
         for part in _flatten_and(action.effect, all_or_nothing=True):
             if isinstance(part, _AllOrNothing):
                 nondeterministic = True
                 continue
-            if type(part).__name__ == "Increase":
-                cost = self._cost(part, scope, variables)
-                continue
-            literal = self._literal(part, name, scope, variables, "effect")
-            if isinstance(literal, EqualitySchema):
-                raise PDDLSemanticError(
-                    "equality cannot be an effect",
-                    self.loc.token(scope, "="),
-                    "remove it from :effect",
-                )
-            (add if literal.positive else delete).append(literal.atom)
+            self._effect(part, name, scope, variables, resolve, effects, (), None)
+        add = [a for a, positive in effects.plain if positive]
+        delete = [a for a, positive in effects.plain if not positive]
+        cost = effects.cost
+        condition: Formula | None = None
+        if len(conditions) == 1:
+            condition = conditions[0]
+        elif conditions:
+            condition = JunctionFormula(True, tuple(conditions))
         return ActionSchema(
             name=name,
             params=tuple(TypedName(f"?{p.name}", p.types) for p in params),
@@ -246,6 +305,124 @@ class DomainBuilder:
             cost=cost,
             line=scope.line if scope else 0,
             nondeterministic=nondeterministic,
+            condition=condition,
+            effects=tuple(effects.conditional()),
+        )
+
+    def _action_resolver(self, action: str, scope: SList | None) -> Resolver:
+        def resolve(term: Any, variables: dict[str, tuple[str, ...]]) -> tuple[str, tuple[str, ...]]:
+            return self._term(term, action, scope, variables)
+
+        return resolve
+
+    def _effect(
+        self,
+        part: Any,
+        action: str,
+        scope: SList | None,
+        variables: dict[str, tuple[str, ...]],
+        resolve: Resolver,
+        out: _Effects,
+        bound: tuple[TypedName, ...],
+        condition: Formula | None,
+    ) -> None:
+        """One effect of ``action``, under the quantified variables and condition around it."""
+        from pddl.logic.base import And
+        from pddl.logic.effects import Forall, When
+
+        context = f"action '{action}'"
+        if isinstance(part, And):
+            for operand in part.operands:
+                self._effect(operand, action, scope, variables, resolve, out, bound, condition)
+            return
+        if isinstance(part, When):
+            inner = self.formula(part.condition, context, scope, variables, resolve)
+            joined = inner if condition is None else JunctionFormula(True, (condition, inner))
+            for operand in _flatten_and(part.effect):
+                self._effect(operand, action, scope, variables, resolve, out, bound, joined)
+            return
+        if isinstance(part, Forall):
+            names = self._quantified(part.variables, scope)
+            inner_vars = {**variables, **{n.name: n.types for n in names}}
+            for operand in _flatten_and(part.effect):
+                self._effect(
+                    operand, action, scope, inner_vars, resolve, out, (*bound, *names), condition
+                )
+            return
+        if type(part).__name__ == "Increase":
+            if bound or condition is not None:
+                raise UnsupportedError(
+                    "an action cost inside 'when' or 'forall' is not supported (:action-costs)",
+                    self.loc.token(scope, "increase"),
+                    "give the action one unconditional (increase (total-cost) ...)",
+                )
+            out.cost = self._cost(part, scope, variables)
+            return
+        literal = self._literal(part, action, scope, variables, "effect")
+        if isinstance(literal, EqualitySchema):
+            raise PDDLSemanticError(
+                "equality cannot be an effect",
+                self.loc.token(scope, "="),
+                "remove it from :effect",
+            )
+        out.add(bound, condition, literal.atom, literal.positive)
+
+    def _quantified(self, variables: Any, scope: SList | None) -> tuple[TypedName, ...]:
+        names = tuple(
+            TypedName(f"?{v.name}", _types_of(v)) for v in sorted(variables, key=lambda v: v.name)
+        )
+        for n in names:
+            self._check_types(n.types, None, "a quantified variable")
+        return names
+
+    def formula(
+        self,
+        part: Any,
+        context: str,
+        scope: SList | None,
+        variables: dict[str, tuple[str, ...]],
+        resolve: Resolver,
+    ) -> Formula:
+        """The checked ADL formula: every atom is declared, of the right arity and argument
+        types, with its variables in scope (parameters, then the quantifiers around it)."""
+        from pddl.logic.base import And, ExistsCondition, ForallCondition, Imply, Not, Or
+        from pddl.logic.predicates import EqualTo, Predicate
+
+        if isinstance(part, Not):
+            return NotFormula(self.formula(part.argument, context, scope, variables, resolve))
+        if isinstance(part, And | Or):
+            return JunctionFormula(
+                isinstance(part, And),
+                tuple(
+                    self.formula(o, context, scope, variables, resolve) for o in part.operands
+                ),
+            )
+        if isinstance(part, Imply):
+            left, right = part.operands[0], part.operands[-1]
+            if len(part.operands) > 2:  # pddl folds (imply a b c) never; keep the PDDL reading
+                right = Imply(*part.operands[1:])
+            return ImplyFormula(
+                self.formula(left, context, scope, variables, resolve),
+                self.formula(right, context, scope, variables, resolve),
+            )
+        if isinstance(part, ExistsCondition | ForallCondition):
+            names = self._quantified(part.variables, scope)
+            inner = {**variables, **{n.name: n.types for n in names}}
+            body = self.formula(part.condition, context, scope, inner, resolve)
+            return QuantifiedFormula(isinstance(part, ForallCondition), names, body)
+        if isinstance(part, EqualTo):
+            left, _ = resolve(part.left, variables)
+            right, _ = resolve(part.right, variables)
+            return AtomFormula(AtomSchema("=", (left, right)))
+        if isinstance(part, Predicate):
+            args = tuple(resolve(t, variables) for t in part.terms)
+            atom = AtomSchema(str(part.name), tuple(a for a, _ in args))
+            self.check_atom(atom.predicate, [t for _, t in args], atom.args, scope, context)
+            return AtomFormula(atom)
+        raise UnsupportedError(
+            f"'{part}' is not supported in a condition of {context}",
+            self.loc.token(scope, str(part).split()[0].strip("(")),
+            "conditions are PDDL formulas over predicates (and, or, not, imply, exists, forall, =)",
         )
 
     def _term(
@@ -433,17 +610,41 @@ def build_problem(ast: Any, domain: Domain, locator: Locator, builder: DomainBui
             values[(fname, *fargs)] = float(value.value)
         elif isinstance(fact, Predicate):
             init.add(ground(fact, init_scope, "the initial state"))
+    def resolve(term: Any, variables: dict[str, tuple[str, ...]]) -> tuple[str, tuple[str, ...]]:
+        from pddl.logic.terms import Variable
+
+        if isinstance(term, Variable):
+            text = f"?{term.name}"
+            if text not in variables:
+                raise PDDLSemanticError(
+                    f"undeclared variable '{text}' in the goal",
+                    locator.token(goal_scope, text),
+                    "declare it in the (forall ...) or (exists ...) around it",
+                )
+            return text, variables[text]
+        name = str(term.name)
+        if name not in known:
+            raise PDDLSemanticError(
+                f"unknown object '{name}' in the goal",
+                locator.token(goal_scope, name),
+                "declare it in (:objects ...) of the problem or (:constants ...) of the domain",
+            )
+        return name, (known[name],)
+
     goal: list[tuple[GroundAtom, bool]] = []
+    conditions: list[Formula] = []
     for part in _flatten_and(ast.goal):
         positive = not isinstance(part, Not)
         inner = part.argument if isinstance(part, Not) else part
         if not isinstance(inner, Predicate):
-            raise PDDLSemanticError(
-                f"unsupported goal element '{part}'",
-                locator.token(goal_scope, "("),
-                "use a conjunction of literals",
-            )
+            conditions.append(builder.formula(part, "the goal", goal_scope, {}, resolve))
+            continue
         goal.append((ground(inner, goal_scope, "the goal"), positive))
+    goal_condition: Formula | None = None
+    if len(conditions) == 1:
+        goal_condition = conditions[0]
+    elif conditions:
+        goal_condition = JunctionFormula(True, tuple(conditions))
     return Problem(
         name=str(ast.name),
         file=locator.file,
@@ -452,4 +653,5 @@ def build_problem(ast: Any, domain: Domain, locator: Locator, builder: DomainBui
         init=frozenset(init),
         goal=tuple(dict.fromkeys(goal)),
         function_values=values,
+        goal_condition=goal_condition,
     )

@@ -4,8 +4,10 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from helm_cli.errors import HelmError, SourceLocation
-from helm_cli.loading import normalise, sexpr, structure
+import warnings
+
+from helm_cli.errors import HelmError, PDDLWarning, SourceLocation
+from helm_cli.loading import normalise, quirks, sexpr, structure
 from helm_cli.loading.build import DomainBuilder, Locator, build_problem
 from helm_cli.loading.parse import parse_domain_text, parse_problem_text
 from helm_cli.loading.task import Domain, Task
@@ -26,24 +28,37 @@ def read_text(path: str | Path) -> str:
 
 def _prepare(
     path: str | Path, passes: tuple[normalise.TextPass, ...], kind: str
-) -> tuple[str, Locator]:
+) -> tuple[str, Locator, Locator]:
+    """The text for `pddl`, a locator into it, and one into the user's (lower-cased) text: the
+    passes keep the positions of what they do not touch, the quirks are judged on the original."""
     file = str(path)
-    text = normalise.run(read_text(path), passes)
+    original = normalise.lowercase(read_text(path))
+    text = normalise.run(original, passes)
     define = structure.define_block(sexpr.read(text), file, kind)
-    return text, Locator(file, define)
+    user = structure.define_block(sexpr.read(original), file, kind)
+    return text, Locator(file, define), Locator(file, user)
 
 
 def _load_domain(
     path: str | Path, allow_nondeterministic: bool = False
-) -> tuple[Domain, DomainBuilder]:
-    text, locator = _prepare(path, normalise.DOMAIN_PASSES, "domain")
-    structure.check_domain_structure(locator.file, locator.define, allow_nondeterministic)
+) -> tuple[Domain, DomainBuilder, list[quirks.Warning_], set[str]]:
+    text, locator, user = _prepare(path, normalise.DOMAIN_PASSES, "domain")
+    structure.check_domain_structure(locator.file, user.define, allow_nondeterministic)
     builder = DomainBuilder(parse_domain_text(text, locator.file), locator)
-    return builder.build(), builder
+    found = quirks.domain_warnings(locator.file, user.define)
+    # a requirement the domain uses without declaring is reported there, not again for the problem
+    known = quirks.declared_requirements(user.define) | quirks.used_requirements(user.define)
+    return builder.build(), builder, found, known
 
 
 def load_domain(path: str | Path) -> Domain:
     return _load_domain(path)[0]
+
+
+def _emit(found: list[quirks.Warning_]) -> None:
+    """Each quirk once per load, as a :class:`PDDLWarning` the CLI prints on stderr."""
+    for location, message in found:
+        warnings.warn(PDDLWarning(message, location), stacklevel=3)
 
 
 def load_task(
@@ -54,8 +69,11 @@ def load_task(
     A FOND action's effects are all-or-nothing: only :class:`AbstractChecker` (which treats such
     an action as uncertain) decides plans in such a task; concrete validation would ignore it.
     """
-    domain, builder = _load_domain(domain_path, allow_nondeterministic)
-    text, locator = _prepare(problem_path, normalise.PROBLEM_PASSES, "problem")
-    structure.check_problem_structure(locator.file, locator.define)
+    domain, builder, found, declared = _load_domain(domain_path, allow_nondeterministic)
+    text, locator, user = _prepare(problem_path, normalise.PROBLEM_PASSES, "problem")
+    structure.check_problem_structure(locator.file, user.define)
     ast = parse_problem_text(text, locator.file)
-    return Task(domain, build_problem(ast, domain, locator, builder.relocated(locator)))
+    problem = build_problem(ast, domain, locator, builder.relocated(locator))
+    found += quirks.problem_warnings(locator.file, user.define, declared)
+    _emit(found)
+    return Task(domain, problem, tuple(found))

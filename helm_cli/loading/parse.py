@@ -199,9 +199,44 @@ def parse_domain_text(text: str, file: str) -> Any:
 
 
 def parse_problem_text(text: str, file: str) -> Any:
-    from pddl.parser.problem import ProblemParser
+    return _parse(_parser(_adl_problem_parser()), text, file)
 
-    return _parse(_parser(ProblemParser), text, file)
+
+_ADL_PROBLEM_PARSER: list[type] = []
+
+
+def _adl_problem_parser() -> type:
+    """`pddl` 0.5's problem parser with what ADL goals need.
+
+    Its transformer lacks the ``typed_list_variable`` and ``type_def`` rules, so a quantified goal fails with
+    "'Tree' object is not iterable"; and it judges a goal's formula by the requirements of an
+    inner domain transformer that never saw the domain. Lark binds rule callbacks when the
+    parser is built, hence a subclass rather than a patch of an instance.
+    """
+    if not _ADL_PROBLEM_PARSER:
+        from pddl.parser.problem import ProblemParser, ProblemTransformer
+        from pddl.requirements import Requirements
+
+        from helm_cli.loading.normalise import PARSER_REQUIREMENTS
+
+        class _Transformer(ProblemTransformer):  # type: ignore[misc]
+            def __init__(self) -> None:
+                super().__init__()
+                self._domain_transformer._extended_requirements = {
+                    Requirements(r[1:]) for r in PARSER_REQUIREMENTS
+                }
+
+            def typed_list_variable(self, args: Any) -> Any:
+                return self._domain_transformer.typed_list_variable(args)
+
+            def type_def(self, args: Any) -> Any:
+                return self._domain_transformer.type_def(args)
+
+        class _Parser(ProblemParser):  # type: ignore[misc]
+            transformer_cls = _Transformer
+
+        _ADL_PROBLEM_PARSER.append(_Parser)
+    return _ADL_PROBLEM_PARSER[0]
 
 
 _PARSERS: dict[type, Any] = {}

@@ -15,10 +15,6 @@ from helm_cli.errors import PDDLSemanticError, PDDLSyntaxError, SourceLocation, 
 from helm_cli.loading.sexpr import SList, Token
 from helm_cli.loading.task import ROOT_TYPE
 
-_ADL_HINT = (
-    "compile it away first (e.g. with one action per case); helm-cli handles STRIPS with "
-    "typing, constants, negative preconditions, equality and action costs"
-)
 _NUMERIC_HINT = (
     "only action costs are supported: (increase (total-cost) N) or "
     "(increase (total-cost) (f ?x ...)) with a static function f"
@@ -27,11 +23,6 @@ _TEMPORAL_HINT = "helm-cli explains classical plans: use instantaneous (:action 
 
 # head of a list → (the PDDL requirement that introduces it, hint)
 _UNSUPPORTED_HEADS: dict[str, tuple[str, str]] = {
-    "forall": (":universal-preconditions", _ADL_HINT),
-    "exists": (":existential-preconditions", _ADL_HINT),
-    "or": (":disjunctive-preconditions", _ADL_HINT),
-    "imply": (":disjunctive-preconditions", _ADL_HINT),
-    "when": (":conditional-effects", _ADL_HINT),
     "oneof": (":non-deterministic", "helm-cli handles deterministic actions only"),
     "<": (":numeric-fluents", _NUMERIC_HINT),
     ">": (":numeric-fluents", _NUMERIC_HINT),
@@ -55,6 +46,7 @@ _UNSUPPORTED_SECTIONS: dict[str, tuple[str, str]] = {
 _ARITHMETIC = {"+", "-", "*", "/"}
 # lists whose token arguments are not terms (they are left to the parser to judge)
 _CONNECTIVES = {"and", "not", "or", "imply", "forall", "exists", "when", "increase", "decrease"}
+_QUANTIFIERS = {"forall", "exists"}
 
 
 def _at(file: str, node: SList | Token) -> SourceLocation:
@@ -113,7 +105,7 @@ def _all_or_nothing(node: SList) -> bool:
 def check_formula(
     file: str, node: SList, in_init: bool = False, allow_nondeterministic: bool = False
 ) -> None:
-    """Reject quantifiers, disjunction, conditional effects and numeric conditions below."""
+    """Reject numeric conditions, timed literals and non-determinism below (ADL is read)."""
     for sub in node.walk():
         head = sub.head
         if head is None:
@@ -137,11 +129,6 @@ def check_formula(
         if head in _UNSUPPORTED_HEADS:
             requirement, hint = _UNSUPPORTED_HEADS[head]
             raise _unsupported(file, sub, requirement, f"'{head}'", hint)
-        if head == "not" and len(sub.items) == 2 and isinstance(sub.items[1], SList):
-            inner = sub.items[1].head
-            if inner in {"and", "not"}:
-                what = "negation of a conjunction" if inner == "and" else "double negation"
-                raise _unsupported(file, sub, ":disjunctive-preconditions", what, _ADL_HINT)
         if head == "increase":
             _check_increase(file, sub)
         if head == "=" and any(isinstance(item, SList) for item in sub.items[1:]) and not in_init:
@@ -193,7 +180,7 @@ def check_domain_structure(file: str, define: SList, allow_nondeterministic: boo
             check_formula(file, section, allow_nondeterministic=allow_nondeterministic)
             _check_duplicate_params(file, section)
     _check_duplicates(file, define, ":predicates", _list_heads)
-    _check_duplicates(file, define, ":types", _typed_names)
+    _check_duplicates(file, define, ":types", _declared_type_names)
     _check_duplicates(file, define, ":constants", _typed_names)
     _check_duplicate_actions(file, define)
     _check_type_hierarchy(file, define)
@@ -238,6 +225,15 @@ def typed_items(items: list[Token | SList]) -> Iterator[tuple[Token, bool]]:
                     if isinstance(token, Token):
                         yield token, True
             after_dash = False
+
+
+def _declared_type_names(section: SList) -> list[Token]:
+    """Type names of (:types ...) except the quirks that quirks.py warns about instead: the root
+    type listed again, and a later listing under a second parent."""
+    from helm_cli.loading.quirks import types_with_two_parents
+
+    second = {id(token) for token, _ in types_with_two_parents(section)}
+    return [t for t in _typed_names(section) if t.text != ROOT_TYPE and id(t) not in second]
 
 
 def _typed_names(section: SList) -> list[Token]:
@@ -331,7 +327,7 @@ def _check_type_hierarchy(file: str, define: SList) -> None:
             for name in pending:
                 parent.setdefault(name.text, token)
             pending = []
-        else:
+        elif token.text != ROOT_TYPE:
             pending.append(token)
     for start in parent:
         path = [start]
@@ -382,13 +378,18 @@ def _check_types_used(file: str, define: SList) -> None:
 
 
 def _formula_terms(node: SList) -> Iterator[Token]:
-    """Tokens in argument positions of atoms (and ``=``) anywhere below ``node``."""
-    for sub in node.walk():
-        if sub.head is None or sub.head in _CONNECTIVES:
-            continue
-        for item in sub.items[1:]:
+    """Tokens in argument positions of atoms (and ``=``) anywhere below ``node``; the variable
+    lists of quantifiers are declarations, not terms."""
+    head = node.head
+    if head is not None and head not in _CONNECTIVES:
+        for item in node.items[1:]:
             if isinstance(item, Token):
                 yield item
+    children = list(node.lists())
+    if head in _QUANTIFIERS and children and node.items[1] is children[0]:
+        children = children[1:]
+    for child in children:
+        yield from _formula_terms(child)
 
 
 def _check_constants_used(file: str, define: SList) -> None:

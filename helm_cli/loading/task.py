@@ -10,6 +10,8 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from functools import cached_property
 
+from helm_cli.errors import SourceLocation
+
 GroundAtom = tuple[str, ...]
 
 ROOT_TYPE = "object"
@@ -85,6 +87,113 @@ class EqualitySchema:
 
 
 @dataclass(frozen=True)
+class AtomFormula:
+    """An atom (or ``=`` when ``equality``) inside an ADL formula; arguments may be variables."""
+
+    atom: AtomSchema
+
+    @property
+    def equality(self) -> bool:
+        return self.atom.predicate == "="
+
+
+@dataclass(frozen=True)
+class NotFormula:
+    argument: Formula
+
+
+@dataclass(frozen=True)
+class JunctionFormula:
+    """``(and ...)`` when ``conjunction``, else ``(or ...)``."""
+
+    conjunction: bool
+    operands: tuple[Formula, ...]
+
+
+@dataclass(frozen=True)
+class ImplyFormula:
+    left: Formula
+    right: Formula
+
+
+@dataclass(frozen=True)
+class QuantifiedFormula:
+    """``(forall ...)`` when ``universal``, else ``(exists ...)``."""
+
+    universal: bool
+    variables: tuple[TypedName, ...]
+    body: Formula
+
+
+Formula = AtomFormula | NotFormula | JunctionFormula | ImplyFormula | QuantifiedFormula
+
+
+def formula_literals(formula: Formula) -> list[LiteralSchema]:
+    """The literals as written (SEMANTICS.md §7): negative only directly under ``not``."""
+    out: list[LiteralSchema] = []
+
+    def walk(f: Formula) -> None:
+        if isinstance(f, AtomFormula):
+            if not f.equality:
+                out.append(LiteralSchema(f.atom, True))
+        elif isinstance(f, NotFormula):
+            inner = f.argument
+            if isinstance(inner, AtomFormula):
+                if not inner.equality:
+                    out.append(LiteralSchema(inner.atom, False))
+            else:
+                walk(inner)
+        elif isinstance(f, JunctionFormula):
+            for operand in f.operands:
+                walk(operand)
+        elif isinstance(f, ImplyFormula):
+            walk(f.left)
+            walk(f.right)
+        else:
+            walk(f.body)
+
+    walk(formula)
+    return out
+
+
+def formula_text(formula: Formula) -> str:
+    if isinstance(formula, AtomFormula):
+        return atom_text(formula.atom)
+    if isinstance(formula, NotFormula):
+        return f"(not {formula_text(formula.argument)})"
+    if isinstance(formula, JunctionFormula):
+        head = "and" if formula.conjunction else "or"
+        return f"({head} " + " ".join(formula_text(f) for f in formula.operands) + ")"
+    if isinstance(formula, ImplyFormula):
+        return f"(imply {formula_text(formula.left)} {formula_text(formula.right)})"
+    head = "forall" if formula.universal else "exists"
+    return f"({head} ({typed_text(formula.variables)}) {formula_text(formula.body)})"
+
+
+def typed_text(names: tuple[TypedName, ...]) -> str:
+    parts = []
+    for n in names:
+        if n.types == (ROOT_TYPE,):
+            parts.append(n.name)
+        elif len(n.types) == 1:
+            parts.append(f"{n.name} - {n.types[0]}")
+        else:
+            parts.append(f"{n.name} - (either {' '.join(n.types)})")
+    return " ".join(parts)
+
+
+@dataclass(frozen=True)
+class ConditionalEffect:
+    """``(forall VARS (when CONDITION EFFECTS))``, flattened: nested ``when`` conjoin their
+    conditions and nested ``forall`` concatenate their variables (SEMANTICS.md §7)."""
+
+    variables: tuple[TypedName, ...]
+    condition: Formula | None
+    add: tuple[AtomSchema, ...]
+    delete: tuple[AtomSchema, ...]
+
+
+@dataclass(frozen=True)
 class CostTerm:
     """``(increase (total-cost) N)`` or ``(increase (total-cost) (f ?x ...))`` with static ``f``."""
 
@@ -105,6 +214,22 @@ class ActionSchema:
     line: int = 0
     # (oneof (and EFFECTS) (and)): only in abstract FOND domains that helm-cli wrote itself
     nondeterministic: bool = False
+    # ADL: the precondition's conjuncts that are not literals (None: a conjunction of literals,
+    # all in ``pre``/``equalities``), and the effects that are conditional or quantified
+    condition: Formula | None = None
+    effects: tuple[ConditionalEffect, ...] = ()
+
+    @property
+    def adl(self) -> bool:
+        return self.condition is not None or bool(self.effects)
+
+    @property
+    def all_adds(self) -> tuple[AtomSchema, ...]:
+        return (*self.add, *(a for e in self.effects for a in e.add))
+
+    @property
+    def all_deletes(self) -> tuple[AtomSchema, ...]:
+        return (*self.delete, *(a for e in self.effects for a in e.delete))
 
     @property
     def arity(self) -> int:
@@ -141,13 +266,23 @@ class Problem:
     init: frozenset[GroundAtom]
     goal: tuple[tuple[GroundAtom, bool], ...]
     function_values: Mapping[GroundAtom, float]
+    # ADL: the goal's conjuncts that are not ground literals (quantified, disjunctive, ...)
+    goal_condition: Formula | None = None
 
 
 @dataclass(frozen=True, eq=False)
 class Task:
     domain: Domain
     problem: Problem
+    # "IPC files as they are": what loading accepted with a warning (location, message)
+    warnings: tuple[tuple[SourceLocation, str], ...] = ()
     _by_type: dict[str, tuple[str, ...]] = field(default_factory=dict, repr=False)
+
+    @property
+    def adl(self) -> bool:
+        return self.problem.goal_condition is not None or any(
+            a.adl for a in self.domain.actions.values()
+        )
 
     @cached_property
     def object_types(self) -> Mapping[str, str]:
@@ -168,6 +303,8 @@ class Task:
     def static_predicates(self) -> frozenset[str]:
         """Predicates no action adds or deletes: their atoms never change from the initial state."""
         changed = {
-            atom.predicate for a in self.domain.actions.values() for atom in (*a.add, *a.delete)
+            atom.predicate
+            for a in self.domain.actions.values()
+            for atom in (*a.all_adds, *a.all_deletes)
         }
         return frozenset(p for p in self.domain.predicates if p not in changed)
