@@ -12,13 +12,13 @@ from __future__ import annotations
 import math
 import tomllib
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from enum import Enum
 from pathlib import Path
 
 from helm_cli.errors import OptionError, SourceLocation, locate
 from helm_cli.loading.load import read_text
-from helm_cli.loading.task import Task, literal_text
+from helm_cli.loading.task import Task, formula_literals, literal_text
 
 
 class UpdateKind(Enum):
@@ -27,6 +27,8 @@ class UpdateKind(Enum):
     ADD_EFFECT = "add-effect"
     DELETE_EFFECT = "delete-effect"
     GOAL = "goal"
+    CONDITION = "condition"  # in an effect condition (ADL, SEMANTICS.md §7)
+    NEGATIVE_CONDITION = "negative-condition"
 
 
 @dataclass(frozen=True)
@@ -37,11 +39,14 @@ class ModelUpdate:
     kind: UpdateKind
     action: str | None  # None for goal updates
     literal: str
+    effect: str = field(default="", compare=False)  # conditions: the effect they guard
 
     @property
     def name(self) -> str:
         if self.kind is UpdateKind.GOAL:
             return f"goal-has-{self.predicate}"
+        if self.kind in (UpdateKind.CONDITION, UpdateKind.NEGATIVE_CONDITION):
+            return f"{self.action}-has-{self.kind.value}-{self.predicate}-in-effect-{self.effect}"
         return f"{self.action}-has-{self.kind.value}-{self.predicate}"
 
     def sentence(self) -> str:
@@ -52,21 +57,42 @@ class ModelUpdate:
         if self.kind is UpdateKind.NEGATIVE_PRECONDITION:
             inner = self.literal.removeprefix("(not ").removesuffix(")")
             return f"'{self.action}' can only happen when {inner} is false."
+        if self.kind is UpdateKind.CONDITION:
+            return f"'{self.action}' has an effect ({self.effect}) only when {self.literal} holds."
+        if self.kind is UpdateKind.NEGATIVE_CONDITION:
+            inner = self.literal.removeprefix("(not ").removesuffix(")")
+            return f"'{self.action}' has an effect ({self.effect}) only when {inner} is false."
         if self.kind is UpdateKind.ADD_EFFECT:
             return f"'{self.action}' makes {self.literal} true."
         return f"'{self.action}' makes {self.literal} false."
 
 
 def model_updates(task: Task, predicate: str) -> tuple[ModelUpdate, ...]:
+    """Distinct literals over ``predicate`` per group (SEMANTICS.md §4, §7): per action schema
+    its precondition (formula included), its effect conditions, its add and its delete effects;
+    then the goal. Literals as written; negative only directly under ``not``."""
     updates: list[ModelUpdate] = []
     for schema in task.domain.actions.values():
-        for lit in schema.pre:
+        pre = list(schema.pre)
+        if schema.condition is not None:
+            pre += formula_literals(schema.condition)
+        for lit in pre:
             if lit.atom.predicate == predicate:
                 kind = UpdateKind.PRECONDITION if lit.positive else UpdateKind.NEGATIVE_PRECONDITION
                 updates.append(ModelUpdate(predicate, kind, schema.name, lit.text()))
+        for effect in schema.effects:
+            if effect.condition is None:
+                continue
+            guarded = "-".join(dict.fromkeys(a.predicate for a in (*effect.add, *effect.delete)))
+            for lit in formula_literals(effect.condition):
+                if lit.atom.predicate == predicate:
+                    kind = UpdateKind.CONDITION if lit.positive else UpdateKind.NEGATIVE_CONDITION
+                    updates.append(
+                        ModelUpdate(predicate, kind, schema.name, lit.text(), guarded or "none")
+                    )
         for kind, atoms in (
-            (UpdateKind.ADD_EFFECT, schema.add),
-            (UpdateKind.DELETE_EFFECT, schema.delete),
+            (UpdateKind.ADD_EFFECT, schema.all_adds),
+            (UpdateKind.DELETE_EFFECT, schema.all_deletes),
         ):
             for atom in atoms:
                 if atom.predicate == predicate:
@@ -76,6 +102,10 @@ def model_updates(task: Task, predicate: str) -> tuple[ModelUpdate, ...]:
         if goal_atom[0] == predicate:
             goal_literal = literal_text(goal_atom, positive)
             updates.append(ModelUpdate(predicate, UpdateKind.GOAL, None, goal_literal))
+    if task.problem.goal_condition is not None:
+        for lit in formula_literals(task.problem.goal_condition):
+            if lit.atom.predicate == predicate:
+                updates.append(ModelUpdate(predicate, UpdateKind.GOAL, None, lit.text()))
     return tuple(dict.fromkeys(updates))
 
 

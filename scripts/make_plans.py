@@ -40,6 +40,9 @@ from unified_planning.shortcuts import OneshotPlanner, PlanValidator, get_enviro
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
 DOMAINS: tuple[str, ...] = ("barman", "rovers", "satellite", "sokoban", "woodworking")
+# ADL domains (../shared/benchmarks/ipc-adl) whose first problems get plans with --adl
+ADL_DOMAINS: tuple[str, ...] = ("airport-adl", "miconic-fulladl", "schedule", "assembly")
+ADL_PROBLEMS = 3
 PLANNER = "fast-downward"
 VALIDATOR = "sequential_plan_validator"
 TIMEOUT = 120.0
@@ -246,6 +249,8 @@ def verify_files(bench: Path, out: Path, report: Report) -> dict[Path, str]:
     statuses: dict[Path, str] = {}
     for path in sorted(out.glob("*/*.plan")):
         domain = path.parent.name
+        if not (bench / domain).is_dir():
+            continue  # a plan of the other benchmark set (IPC STRIPS or ADL)
         problem_path = bench / domain / f"{path.stem}.pddl"
         reader = PDDLReader()
         problem = reader.parse_problem(str(bench / domain / "domain.pddl"), str(problem_path))
@@ -311,12 +316,21 @@ def main(argv: Sequence[str] | None = None) -> int:
         default=TIMEOUT,
         help="planner timeout per problem in seconds (default: 120)",
     )
+    parser.add_argument(
+        "--adl",
+        action="store_true",
+        help="plan the first problems of the ADL domains instead "
+        "(benchmarks default: $HELM_BENCHMARKS_ADL or the ipc-adl folder beside ipc)",
+    )
     args = parser.parse_args(argv)
     bench: Path = args.benchmarks.resolve()
     out: Path = args.out.resolve()
     timeout: float = args.timeout
     report = Report()
     t0 = time.monotonic()
+    if args.adl:
+        adl = Path(os.environ.get("HELM_BENCHMARKS_ADL", str(bench.parent / "ipc-adl")))
+        return adl_plans(adl.resolve(), out, report, timeout, t0)
 
     print("[1] first three problems of each domain")
     for domain in DOMAINS:
@@ -385,6 +399,21 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"{title}: {'none' if not items else ''}")
         for item in items:
             print(f"  - {item}")
+    return 1 if report.invalid else 0
+
+
+def adl_plans(bench: Path, out: Path, report: Report, timeout: float, t0: float) -> int:
+    print("[adl] first problems of the ADL domains")
+    for domain in ADL_DOMAINS:
+        for problem_path in problem_files(bench, domain)[:ADL_PROBLEMS]:
+            solve_and_write(bench, out, domain, problem_path, report, timeout)
+    statuses = verify_files(bench, out, report)
+    for path, status in statuses.items():
+        print(f"  {path.relative_to(out)}: {status}")
+    write_readme(out)
+    print(f"\nDone in {time.monotonic() - t0:.0f}s; {len(report.written)} plans written this run.")
+    for item in report.skipped + report.invalid + report.notes:
+        print(f"  - {item}")
     return 1 if report.invalid else 0
 
 

@@ -1,4 +1,4 @@
-"""Hypothesis strategies: random small STRIPS tasks and plans, built straight from the dataclasses.
+"""Hypothesis strategies: random small STRIPS and ADL tasks and plans, built from the dataclasses.
 
 Predicates are 0- or 1-ary over a handful of untyped objects; action schemas have at most one
 parameter, positive and negative preconditions, and add and delete effects that may overlap.
@@ -6,19 +6,26 @@ parameter, positive and negative preconditions, and add and delete effects that 
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from hypothesis import strategies as st
 
 from helm_cli.compiling.compiled import CompiledTask, GroundAction
 from helm_cli.loading.task import (
     ActionSchema,
+    AtomFormula,
     AtomSchema,
+    ConditionalEffect,
     Domain,
     EqualitySchema,
+    Formula,
+    ImplyFormula,
+    JunctionFormula,
     LiteralSchema,
+    NotFormula,
     PredicateSig,
     Problem,
+    QuantifiedFormula,
     Task,
     TypedName,
 )
@@ -117,3 +124,70 @@ def random_tasks(
 
 
 plans = st.lists(st.integers(0, 1000), min_size=0, max_size=8)
+
+
+# ADL: formulas, quantifiers and conditional effects (SEMANTICS.md §7) -------------------------
+
+
+def _formulas(
+    atoms: list[AtomSchema], variables: tuple[str, ...], depth: int
+) -> st.SearchStrategy[Formula]:
+    """Random formulas over ``atoms``; quantifiers bind a fresh variable over OBJECTS, whose
+    atoms join the pool below them (a 1-ary predicate over the bound variable)."""
+    leaf = st.sampled_from(atoms).map(AtomFormula)
+    if depth == 0:
+        return leaf
+
+    def quantified(draw: st.DrawFn) -> Formula:
+        var = f"?q{len(variables)}"
+        unary = sorted({a.predicate for a in atoms if len(a.args) == 1})
+        inner_atoms = atoms + [AtomSchema(p, (var,)) for p in unary]
+        body = draw(_formulas(inner_atoms, (*variables, var), depth - 1))
+        if draw(st.booleans()):  # an equality with the bound variable
+            body = JunctionFormula(
+                draw(st.booleans()), (AtomFormula(AtomSchema("=", (var, "o0"))), body)
+            )
+        return QuantifiedFormula(draw(st.booleans()), (TypedName(var),), body)
+
+    sub = _formulas(atoms, variables, depth - 1)
+    return st.one_of(
+        leaf,
+        leaf,
+        sub.map(NotFormula),
+        st.tuples(st.booleans(), st.lists(sub, min_size=1, max_size=3)).map(
+            lambda t: JunctionFormula(t[0], tuple(t[1]))
+        ),
+        st.tuples(sub, sub).map(lambda t: ImplyFormula(*t)),
+        st.composite(lambda draw: quantified(draw))(),
+    )
+
+
+@st.composite
+def random_adl_tasks(draw: st.DrawFn, max_predicates: int = 3, max_actions: int = 3) -> RandomTask:
+    """Small ADL tasks: each action may have a formula precondition (beside its literals) and
+    conditional effects, possibly under ``forall``, with nested conditions; the goal may be a
+    formula. Tautologies like (or p (not p)) occur often with so few atoms."""
+    base = draw(random_tasks(max_predicates, max_actions, equality=False))
+    domain, problem = base.task.domain, base.task.problem
+    arity = {p: s.arity for p, s in domain.predicates.items()}
+    actions: dict[str, ActionSchema] = {}
+    for name, schema in domain.actions.items():
+        var = "?v" if schema.params else None
+        atoms = _atoms(arity, var)
+        condition = draw(st.none() | _formulas(atoms, (), 2))
+        effects: list[ConditionalEffect] = []
+        for _ in range(draw(st.integers(0, 2))):
+            bound: tuple[TypedName, ...] = ()
+            pool = atoms
+            if draw(st.booleans()):
+                bound = (TypedName("?u"),)
+                pool = atoms + [AtomSchema(p, ("?u",)) for p, n in arity.items() if n == 1]
+            effect_condition = draw(st.none() | _formulas(pool, (), 1))
+            add = tuple(draw(st.lists(st.sampled_from(pool), max_size=2, unique=True)))
+            delete = tuple(draw(st.lists(st.sampled_from(pool), max_size=2, unique=True)))
+            effects.append(ConditionalEffect(bound, effect_condition, add, delete))
+        actions[name] = replace(schema, condition=condition, effects=tuple(effects))
+    ground_atoms = _atoms(arity, None)
+    goal_condition = draw(st.none() | _formulas(ground_atoms, (), 2))
+    task = Task(replace(domain, actions=actions), replace(problem, goal_condition=goal_condition))
+    return RandomTask(task, base.ground)

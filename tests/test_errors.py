@@ -310,9 +310,7 @@ ACCEPTED: dict[str, Accepted] = {
     ),
     "exists": Accepted(
         domain="domain-unsupported-exists.pddl",
-        warnings=(
-            _warn("domain-unsupported-exists.pddl", "25:24", ":existential-preconditions"),
-        ),
+        warnings=(_warn("domain-unsupported-exists.pddl", "25:24", ":existential-preconditions"),),
     ),
     "or": Accepted(
         domain="domain-unsupported-or.pddl",

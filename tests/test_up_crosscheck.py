@@ -40,11 +40,12 @@ from helm_cli.semantics.validation import Semantics, is_valid, validate
 
 get_environment().credits_stream = None
 
+IPC_DOMAINS = ("barman", "rovers", "satellite", "sokoban", "woodworking")  # ADL: test_adl_*.py
 SKIP = {("rovers", "p40"), ("satellite", "p36-HC-pfile16")}  # 360 steps each: too slow for UP
 CASES = sorted(
     (path.parent.name, path.stem)
     for path in PLANS.glob("*/*.plan")
-    if (path.parent.name, path.stem) not in SKIP
+    if (path.parent.name, path.stem) not in SKIP and path.parent.name in IPC_DOMAINS
 )
 MIN_COMPARED = 200
 

@@ -10,7 +10,7 @@ from pathlib import Path
 
 from helm_cli.errors import OptionError, SourceLocation
 from helm_cli.loading.load import read_text
-from helm_cli.loading.task import Domain, Task
+from helm_cli.loading.task import ActionSchema, Domain, Task, formula_literals
 
 
 @dataclass(frozen=True)
@@ -26,9 +26,21 @@ class PredicateRole:
     in_goal: bool
 
 
+def _condition_predicates(schema: ActionSchema) -> set[str]:
+    """Predicates in the precondition or an effect condition (ADL: SEMANTICS.md §7)."""
+    names = {lit.atom.predicate for lit in schema.pre}
+    formulas = [schema.condition, *(e.condition for e in schema.effects)]
+    for formula in formulas:
+        if formula is not None:
+            names |= {lit.atom.predicate for lit in formula_literals(formula)}
+    return names
+
+
 def predicate_roles(task: Task, names: Sequence[str]) -> tuple[PredicateRole, ...]:
     domain = task.domain
     goal = {atom[0] for atom, _ in task.problem.goal}
+    if task.problem.goal_condition is not None:
+        goal |= {lit.atom.predicate for lit in formula_literals(task.problem.goal_condition)}
     roles = []
     for name in names:
         acts = domain.actions.values()
@@ -37,11 +49,11 @@ def predicate_roles(task: Task, names: Sequence[str]) -> tuple[PredicateRole, ..
                 name=name,
                 arity=domain.predicates[name].arity,
                 static=name in task.static_predicates,
-                preconditions=tuple(
-                    a.name for a in acts if any(lit.atom.predicate == name for lit in a.pre)
+                preconditions=tuple(a.name for a in acts if name in _condition_predicates(a)),
+                adds=tuple(a.name for a in acts if any(x.predicate == name for x in a.all_adds)),
+                deletes=tuple(
+                    a.name for a in acts if any(x.predicate == name for x in a.all_deletes)
                 ),
-                adds=tuple(a.name for a in acts if any(x.predicate == name for x in a.add)),
-                deletes=tuple(a.name for a in acts if any(x.predicate == name for x in a.delete)),
                 in_goal=name in goal,
             )
         )

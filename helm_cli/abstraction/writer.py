@@ -12,13 +12,19 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
 
+from helm_cli.errors import SourceLocation, UnsupportedError
 from helm_cli.loading.task import (
     ActionSchema,
     AtomSchema,
+    ConditionalEffect,
+    Formula,
     Task,
     TypedName,
     atom_text,
+    formula_literals,
+    formula_text,
     literal_text,
+    typed_text,
 )
 from helm_cli.render import number
 from helm_cli.semantics.validation import Semantics
@@ -67,13 +73,23 @@ def _conj(parts: list[str], indent: str) -> str:
 
 
 def _action(
-    schema: ActionSchema, hidden: frozenset[str], semantics: Semantics, costs: bool, typing: bool
+    schema: ActionSchema,
+    hidden: frozenset[str],
+    semantics: Semantics,
+    costs: bool,
+    typing: bool,
+    file: str = "",
 ) -> tuple[str, bool]:
     pre = [lit.text() for lit in schema.pre if lit.atom.predicate not in hidden]
     pre += [eq.text() for eq in schema.equalities]
     effects = [atom_text(a) for a in schema.add if a.predicate not in hidden]
     effects += [f"(not {atom_text(a)})" for a in schema.delete if a.predicate not in hidden]
     uncertain = any(lit.atom.predicate in hidden for lit in schema.pre)
+    if schema.adl:
+        _check_writable(schema, hidden, file)
+        if schema.condition is not None:
+            pre.append(formula_text(schema.condition))
+        effects += [e for e in map(lambda e: _conditional(e, hidden), schema.effects) if e]
     cost = ""
     if costs and schema.cost is not None:
         term = schema.cost
@@ -98,6 +114,45 @@ def _action(
     return text, uncertain
 
 
+def _mentions(formula: Formula | None, hidden: frozenset[str]) -> bool:
+    return formula is not None and any(
+        lit.atom.predicate in hidden for lit in formula_literals(formula)
+    )
+
+
+def _check_writable(schema: ActionSchema, hidden: frozenset[str], file: str) -> None:
+    """SEMANTICS.md §7: a formula over dropped predicates projects to "not certainly false"
+    (∃ over the unknown atoms) and an unknown condition to (when c|Λ (oneof e (and))); PDDL as
+    `pddl` reads it has neither, so say so rather than write something else."""
+    where = ""
+    if _mentions(schema.condition, hidden):
+        where = "its precondition formula"
+    elif any(_mentions(e.condition, hidden) for e in schema.effects):
+        where = "an effect condition"
+    if where:
+        raise UnsupportedError(
+            f"cannot write the abstract action '{schema.name}': {where} mentions a dropped "
+            "predicate, and its exact projection (SEMANTICS.md §7) has no PDDL form that `pddl` "
+            "reads",
+            SourceLocation(file, schema.line),
+            "lattice and explain decide such models exactly; to write a domain, keep the "
+            "predicates of formulas and effect conditions concrete",
+        )
+
+
+def _conditional(effect: ConditionalEffect, hidden: frozenset[str]) -> str:
+    parts = [atom_text(a) for a in effect.add if a.predicate not in hidden]
+    parts += [f"(not {atom_text(a)})" for a in effect.delete if a.predicate not in hidden]
+    if not parts:
+        return ""
+    body = parts[0] if len(parts) == 1 else "(and " + " ".join(parts) + ")"
+    if effect.condition is not None:
+        body = f"(when {formula_text(effect.condition)} {body})"
+    if effect.variables:
+        body = f"(forall ({typed_text(effect.variables)}) {body})"
+    return body
+
+
 def write_abstract(
     task: Task, hidden_predicates: Iterable[str], semantics: Semantics, label: str
 ) -> AbstractFiles:
@@ -106,7 +161,9 @@ def write_abstract(
     typing = bool(domain.parent)
     actions, uncertain = [], []
     for schema in domain.actions.values():
-        text, is_uncertain = _action(schema, hidden, semantics, domain.uses_action_costs, typing)
+        text, is_uncertain = _action(
+            schema, hidden, semantics, domain.uses_action_costs, typing, domain.file
+        )
         actions.append(text)
         if is_uncertain:
             uncertain.append(schema.name)
@@ -116,6 +173,15 @@ def write_abstract(
         reqs.append(":negative-preconditions")
     if any(a.equalities for a in domain.actions.values()):
         reqs.append(":equality")
+    if task.adl:
+        reqs.append(":adl")
+        if _mentions(task.problem.goal_condition, hidden):
+            raise UnsupportedError(
+                "cannot write the abstract goal: its formula mentions a dropped predicate, and "
+                "its projection (SEMANTICS.md §7) has no PDDL form that `pddl` reads",
+                SourceLocation(task.problem.file),
+                "keep the goal's predicates concrete to write a domain",
+            )
     if domain.uses_action_costs:
         reqs.append(":action-costs")
         if any(a.cost and a.cost.function for a in domain.actions.values()):
@@ -155,6 +221,8 @@ def write_abstract(
     init = sorted(atom_text(a) for a in problem.init if a[0] not in hidden)
     init += [f"(= {atom_text(k)} {number(v)})" for k, v in sorted(problem.function_values.items())]
     goal = [literal_text(a, positive) for a, positive in problem.goal if a[0] not in hidden]
+    if problem.goal_condition is not None:
+        goal.append(formula_text(problem.goal_condition))
     objects = _typed(
         (TypedName(o, (t,)) for o, t in problem.objects.items() if o not in domain.constants),
         variables=False,

@@ -12,9 +12,10 @@ from __future__ import annotations
 from collections.abc import Callable, Iterable, Iterator, Sequence
 from dataclasses import dataclass
 
+from helm_cli.compiling.formulas import FALSE, GroundEffect, Grounder, Node, conjoin
 from helm_cli.errors import PDDLSemanticError, SourceLocation
 from helm_cli.loading.plans import Plan, check_plan
-from helm_cli.loading.task import ActionSchema, GroundAtom, Task, atom_text
+from helm_cli.loading.task import ActionSchema, GroundAtom, Task, atom_text, formula_literals
 
 
 def bits(mask: int) -> Iterator[int]:
@@ -39,6 +40,31 @@ class GroundAction:
     equalities_hold: bool
     cost: float
     pre_predicates: int  # bitmask over predicates occurring in the precondition
+    # ADL only (SEMANTICS.md §7): the ground non-literal part of the precondition, and the
+    # conditional effects whose condition is not certainly true after grounding
+    condition: Node | None = None
+    effects: tuple[GroundEffect, ...] = ()
+
+    @property
+    def adl(self) -> bool:
+        return self.condition is not None or bool(self.effects)
+
+    @property
+    def precondition(self) -> Node:
+        """The whole ground precondition as one formula (equalities folded in)."""
+        if not self.equalities_hold:
+            return FALSE
+        return conjoin(self.pre_pos, self.pre_neg, [self.condition] if self.condition else [])
+
+    def progress(self, state: int) -> int:
+        """The successor when the action applies: conditions read in ``state``, deletes before
+        adds (PDDL/VAL)."""
+        add, delete = self.add, self.delete
+        for effect in self.effects:
+            if effect.condition.holds(state):
+                add |= effect.add
+                delete |= effect.delete
+        return (state & ~delete) | add
 
     @property
     def name(self) -> str:
@@ -52,6 +78,7 @@ class GroundAction:
             self.equalities_hold
             and state & self.pre_pos == self.pre_pos
             and not state & self.pre_neg
+            and (self.condition is None or self.condition.holds(state))
         )
 
 
@@ -74,6 +101,28 @@ class CompiledTask:
         self.goal_pos = self.mask(a for a, positive in task.problem.goal if positive)
         self.goal_neg = self.mask(a for a, positive in task.problem.goal if not positive)
         self.goal_predicates = self.predicate_mask(a[0] for a, _ in task.problem.goal)
+        self.adl = task.adl
+        self.grounder = Grounder(task, self.intern)
+        self.goal_condition: Node | None = None
+        condition = task.problem.goal_condition
+        if condition is not None:
+            self.goal_condition = self.grounder.ground(condition, {})
+            self.goal_predicates |= self.predicate_mask(
+                lit.atom.predicate for lit in formula_literals(condition)
+            )
+
+    @property
+    def goal(self) -> Node:
+        """The whole ground goal as one formula."""
+        extra = [self.goal_condition] if self.goal_condition is not None else []
+        return conjoin(self.goal_pos, self.goal_neg, extra)
+
+    def goal_holds(self, state: int) -> bool:
+        return (
+            state & self.goal_pos == self.goal_pos
+            and not state & self.goal_neg
+            and (self.goal_condition is None or self.goal_condition.holds(state))
+        )
 
     # atoms -----------------------------------------------------------------
     def intern(self, atom: GroundAtom) -> int:
@@ -94,6 +143,9 @@ class CompiledTask:
 
     def atoms_in(self, mask: int) -> list[GroundAtom]:
         return [self.atoms[i] for i in bits(mask)]
+
+    def atom_text(self, index: int) -> str:
+        return atom_text(self.atoms[index])
 
     def texts(self, mask: int) -> list[str]:
         return [atom_text(a) for a in self.atoms_in(mask)]
@@ -155,8 +207,64 @@ class CompiledTask:
             cost=self._cost(schema, sub),
             pre_predicates=self.predicate_mask(lit.atom.predicate for lit in schema.pre),
         )
+        if schema.adl:
+            action = self._ground_adl(action, binding)
         self._actions[key] = action
         return action
+
+    def _ground_adl(self, action: GroundAction, binding: dict[str, str]) -> GroundAction:
+        """The formula part of an ADL action: quantifiers expand over this step's objects."""
+        from dataclasses import replace
+
+        schema = action.schema
+        condition = None
+        if schema.condition is not None:
+            condition = self.grounder.ground(schema.condition, binding)
+        add, delete = action.add, action.delete
+        effects: list[GroundEffect] = []
+        for effect in schema.effects:
+            for extra in self.grounder.objects(effect.variables):
+                inner = {**binding, **extra}
+                node = (
+                    self.grounder.ground(effect.condition, inner)
+                    if effect.condition is not None
+                    else conjoin(0, 0, [])
+                )
+                if node.is_false:
+                    continue
+                e_add = self.mask(
+                    (a.predicate, *(inner.get(t, t) for t in a.args)) for a in effect.add
+                )
+                e_del = self.mask(
+                    (a.predicate, *(inner.get(t, t) for t in a.args)) for a in effect.delete
+                )
+                if node.is_true:
+                    add, delete = add | e_add, delete | e_del
+                else:
+                    effects.append(GroundEffect(node, e_add, e_del))
+        literals = [
+            lit for f in (schema.condition,) if f is not None for lit in formula_literals(f)
+        ]
+        literals += [
+            lit
+            for e in schema.effects
+            if e.condition is not None
+            for lit in formula_literals(e.condition)
+        ]
+        pre_predicates = action.pre_predicates | self.predicate_mask(
+            lit.atom.predicate for lit in literals
+        )
+        if condition is not None and condition.is_true:
+            condition = None
+        return replace(
+            action,
+            add=add,
+            delete=delete,
+            keep=~delete,
+            condition=condition,
+            effects=tuple(effects),
+            pre_predicates=pre_predicates,
+        )
 
     def _cost(
         self, schema: ActionSchema, sub: Callable[[tuple[str, ...]], tuple[str, ...]]

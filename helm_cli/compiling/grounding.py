@@ -15,6 +15,7 @@ from collections.abc import Iterator
 from dataclasses import dataclass
 
 from helm_cli.compiling.compiled import CompiledTask, GroundAction
+from helm_cli.compiling.formulas import Node
 from helm_cli.loading.task import ActionSchema, AtomSchema, GroundAtom, Task
 
 Binding = dict[str, str]
@@ -145,8 +146,14 @@ class _Grounder:
             delta_by_pred: dict[str, list[GroundAtom]] = defaultdict(list)
             for atom in delta:
                 delta_by_pred[atom[0]].append(atom)
+            reached = compiled.mask(
+                (p, *args) for p, known in self.facts.by_predicate.items() for args in known
+            )
             for schema in self.task.domain.actions.values():
                 atoms = _ordered(schema, self.static)
+                if schema.adl:
+                    self._adl_round(schema, atoms, compiled, reached, seen, new_atoms)
+                    continue
                 for binding in self._seeded(schema, atoms, delta_by_pred, first):
                     args = tuple(binding[p.name] for p in schema.params)
                     key = (schema.name, args)
@@ -169,6 +176,32 @@ class _Grounder:
         )
         return Grounding(tuple(seen.values()), reachable, rounds)
 
+    def _adl_round(
+        self,
+        schema: ActionSchema,
+        atoms: list[AtomSchema],
+        compiled: CompiledTask,
+        reached: int,
+        seen: dict[tuple[str, tuple[str, ...]], GroundAction],
+        new_atoms: set[GroundAtom],
+    ) -> None:
+        """ADL actions, each round in full (not semi-naive): a sound over-approximation where a
+        negative literal is always satisfiable and a positive one needs a reached atom; an
+        effect adds its atoms once its condition is relaxed-satisfiable."""
+        for binding in self.bindings(schema, atoms, {}):
+            args = tuple(binding[p.name] for p in schema.params)
+            action = compiled.ground(schema.name, args)
+            if action.condition is not None and not relaxed(action.condition, reached):
+                continue
+            seen.setdefault((schema.name, args), action)
+            adds = action.add
+            for effect in action.effects:
+                if relaxed(effect.condition, reached):
+                    adds |= effect.add
+            for atom in compiled.atoms_in(adds & ~reached):
+                if atom not in self.facts.by_predicate[atom[0]]:
+                    new_atoms.add(atom)
+
     def _seeded(
         self,
         schema: ActionSchema,
@@ -185,6 +218,18 @@ class _Grounder:
                 seed = _extend({}, atom, fact[1:], self.typed[schema.name])
                 if seed is not None:
                     yield from self.bindings(schema, atoms[:i] + atoms[i + 1 :], seed)
+
+
+def relaxed(node: Node, reached: int) -> bool:
+    """The delete relaxation of a ground formula: negative literals hold, positive ones when
+    their atom has been reached."""
+    if node.conjunction:
+        return node.pos & reached == node.pos and all(relaxed(c, reached) for c in node.children)
+    return (
+        bool(node.pos & reached)
+        or bool(node.neg)
+        or any(relaxed(c, reached) for c in node.children)
+    )
 
 
 def ground_all(compiled: CompiledTask) -> Grounding:

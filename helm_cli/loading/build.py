@@ -310,7 +310,9 @@ class DomainBuilder:
         )
 
     def _action_resolver(self, action: str, scope: SList | None) -> Resolver:
-        def resolve(term: Any, variables: dict[str, tuple[str, ...]]) -> tuple[str, tuple[str, ...]]:
+        def resolve(
+            term: Any, variables: dict[str, tuple[str, ...]]
+        ) -> tuple[str, tuple[str, ...]]:
             return self._term(term, action, scope, variables)
 
         return resolve
@@ -393,9 +395,7 @@ class DomainBuilder:
         if isinstance(part, And | Or):
             return JunctionFormula(
                 isinstance(part, And),
-                tuple(
-                    self.formula(o, context, scope, variables, resolve) for o in part.operands
-                ),
+                tuple(self.formula(o, context, scope, variables, resolve) for o in part.operands),
             )
         if isinstance(part, Imply):
             left, right = part.operands[0], part.operands[-1]
@@ -610,6 +610,7 @@ def build_problem(ast: Any, domain: Domain, locator: Locator, builder: DomainBui
             values[(fname, *fargs)] = float(value.value)
         elif isinstance(fact, Predicate):
             init.add(ground(fact, init_scope, "the initial state"))
+
     def resolve(term: Any, variables: dict[str, tuple[str, ...]]) -> tuple[str, tuple[str, ...]]:
         from pddl.logic.terms import Variable
 

@@ -2,9 +2,8 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import warnings
+from pathlib import Path
 
 from helm_cli.errors import HelmError, PDDLWarning, SourceLocation
 from helm_cli.loading import normalise, quirks, sexpr, structure

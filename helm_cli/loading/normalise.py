@@ -141,7 +141,8 @@ def alias_object_type(text: str) -> str:
     out = text
     for token in sorted(uses, key=lambda t: -t.offset):
         out = out[: token.offset] + OBJECT_ALIAS + out[token.offset + len(token.text) :]
-    is_problem = define.items[1].head == "problem" if len(define.items) > 1 else False
+    header = define.items[1] if len(define.items) > 1 else None
+    is_problem = isinstance(header, sexpr.SList) and header.head == "problem"
     if is_problem or types is None or types.end_offset < 0:
         return out
     shift = sum(len(OBJECT_ALIAS) - len(t.text) for t in uses if t.offset < types.end_offset)
@@ -167,7 +168,9 @@ def keep_first_parent_of_type(text: str) -> str:
             stripped = rest.lstrip()
             if stripped.startswith("-"):
                 after_dash = stripped[1:].lstrip()
-                name_len = len(after_dash) - len(after_dash.lstrip("abcdefghijklmnopqrstuvwxyz0123456789_-"))
+                name_len = len(after_dash) - len(
+                    after_dash.lstrip("abcdefghijklmnopqrstuvwxyz0123456789_-")
+                )
                 end += len(rest) - len(after_dash) + name_len
         out = out[:start] + "".join(c if c == "\n" else " " for c in out[start:end]) + out[end:]
     return out

@@ -193,9 +193,34 @@ def _found_text(exc: Any, text: str) -> str:
 
 
 def parse_domain_text(text: str, file: str) -> Any:
-    from pddl.parser.domain import DomainParser
+    return _parse(_parser(_domain_parser()), text, file)
 
-    return _parse(_parser(DomainParser), text, file)
+
+_DOMAIN_PARSER: list[type] = []
+
+
+def _domain_parser() -> type:
+    """`pddl` 0.5's domain parser, reading an action without :precondition (or :effect): its
+    transformer indexes the missing optional part (None) and fails with "'NoneType' object is
+    not subscriptable". IPC domains have such actions; PDDL allows them."""
+    if not _DOMAIN_PARSER:
+        from pddl.action import Action
+        from pddl.logic.base import And
+        from pddl.parser.domain import DomainParser, DomainTransformer
+
+        class _Transformer(DomainTransformer):  # type: ignore[misc]
+            def action_def(self, args: Any) -> Any:
+                children = [c for c in args[5].children if c is not None]
+                body = {children[i][1:]: children[i + 1] for i in range(0, len(children), 2)}
+                body.setdefault("precondition", And())
+                body.setdefault("effect", And())
+                return Action(args[2], args[4], **body)
+
+        class _Parser(DomainParser):  # type: ignore[misc]
+            transformer_cls = _Transformer
+
+        _DOMAIN_PARSER.append(_Parser)
+    return _DOMAIN_PARSER[0]
 
 
 def parse_problem_text(text: str, file: str) -> Any:
@@ -208,10 +233,10 @@ _ADL_PROBLEM_PARSER: list[type] = []
 def _adl_problem_parser() -> type:
     """`pddl` 0.5's problem parser with what ADL goals need.
 
-    Its transformer lacks the ``typed_list_variable`` and ``type_def`` rules, so a quantified goal fails with
-    "'Tree' object is not iterable"; and it judges a goal's formula by the requirements of an
-    inner domain transformer that never saw the domain. Lark binds rule callbacks when the
-    parser is built, hence a subclass rather than a patch of an instance.
+    Its transformer lacks the ``typed_list_variable`` and ``type_def`` rules, so a quantified
+    goal fails with "'Tree' object is not iterable"; and it judges a goal's formula by the
+    requirements of an inner domain transformer that never saw the domain. Lark binds rule
+    callbacks when the parser is built, hence a subclass rather than a patch of an instance.
     """
     if not _ADL_PROBLEM_PARSER:
         from pddl.parser.problem import ProblemParser, ProblemTransformer

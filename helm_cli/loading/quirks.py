@@ -1,4 +1,4 @@
-""""IPC files as they are": what Fast Downward and VAL read although the PDDL texts forbid it.
+""" "IPC files as they are": what Fast Downward and VAL read although the PDDL texts forbid it.
 
 Each quirk is accepted with a one-line warning pointing at the place (the CLI prints
 ``warning: FILE:LINE:COL: ...`` on stderr); :mod:`.normalise` makes the text acceptable to
@@ -152,9 +152,7 @@ def _uses(define: SList) -> Iterator[tuple[str, Token | SList]]:
         if section.head == ":goal":
             for body in section.lists():
                 yield from _condition_uses(body)
-        if section.head == ":functions" and any(
-            n.head == "total-cost" for n in section.lists()
-        ):
+        if section.head == ":functions" and any(n.head == "total-cost" for n in section.lists()):
             yield ":action-costs", section
 
 

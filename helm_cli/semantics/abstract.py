@@ -124,6 +124,10 @@ class AbstractChecker:
         return steps, c.init & visible, c.goal_pos & visible, c.goal_neg & visible
 
     def check(self, actions: Sequence[GroundAction], lam: int) -> ModelCheck:
+        if self.compiled.adl:  # formulas and conditional effects: SEMANTICS.md §7
+            from helm_cli.semantics import adl
+
+            return adl.check(self, actions, lam)
         steps, init, goal_pos, goal_neg = self.view(actions, lam)
         if self.semantics is Semantics.STRICT:
             return self._strict(steps, init, goal_pos, goal_neg)
@@ -197,6 +201,10 @@ class AbstractChecker:
         Steps are listed when they certainly cannot apply because of a literal over a predicate
         in ``revealed``: the "why it now fails" of an explanation.
         """
+        if self.compiled.adl:
+            from helm_cli.semantics import adl
+
+            return adl.why_invalid(self, actions, lam, revealed)
         steps, init, gp, gn = self.view(actions, lam)
         c = self.compiled
         revealed_atoms = c.atoms_of(revealed)

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 from enum import Enum
 
 from helm_cli.compiling.compiled import CompiledTask, GroundAction
+from helm_cli.compiling.formulas import failed_parts
 from helm_cli.loading.task import literal_text
 
 
@@ -71,6 +72,8 @@ class ValidationResult:
 
 
 def is_valid(compiled: CompiledTask, actions: Sequence[GroundAction], semantics: Semantics) -> bool:
+    if compiled.adl:
+        return _is_valid_adl(compiled, actions, semantics)
     state = compiled.init
     strict = semantics is Semantics.STRICT
     for a in actions:
@@ -81,9 +84,25 @@ def is_valid(compiled: CompiledTask, actions: Sequence[GroundAction], semantics:
     return state & compiled.goal_pos == compiled.goal_pos and not state & compiled.goal_neg
 
 
+def _is_valid_adl(
+    compiled: CompiledTask, actions: Sequence[GroundAction], semantics: Semantics
+) -> bool:
+    """The ADL loop: only ADL tasks pay for formula evaluation (STRIPS keeps the loop above)."""
+    state = compiled.init
+    strict = semantics is Semantics.STRICT
+    for a in actions:
+        if a.applicable(state):
+            state = a.progress(state)
+        elif strict:
+            return False
+    return compiled.goal_holds(state)
+
+
 def _failure(compiled: CompiledTask, index: int, action: GroundAction, state: int) -> StepFailure:
     unmet = [literal_text(atom, positive) for atom, positive in compiled.unmet(action, state)]
     unmet += compiled.unmet_equalities(action)
+    if action.condition is not None:
+        unmet += failed_parts(action.condition, state, compiled.atom_text)
     return StepFailure(index, action.text(), tuple(unmet))
 
 
@@ -99,7 +118,7 @@ def validate(
     cost = sum(a.cost for a in actions)  # the plan as written, even where it fails
     for index, action in enumerate(actions, start=1):
         if action.applicable(state):
-            state = (state & action.keep) | action.add
+            state = action.progress(state) if action.adl else (state & action.keep) | action.add
             continue
         noops.append(_failure(compiled, index, action, state))
         if semantics is Semantics.STRICT:
@@ -111,6 +130,8 @@ def validate(
         unmet_goals = tuple(
             [literal_text(a, True) for a in missing] + [literal_text(a, False) for a in present]
         )
+        if compiled.goal_condition is not None:
+            unmet_goals += tuple(failed_parts(compiled.goal_condition, state, compiled.atom_text))
     failed = bool(unmet_goals) or (semantics is Semantics.STRICT and bool(noops))
     return ValidationResult(
         plan=plan_name,
