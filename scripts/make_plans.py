@@ -407,6 +407,11 @@ def adl_plans(bench: Path, out: Path, report: Report, timeout: float, t0: float)
     for domain in ADL_DOMAINS:
         for problem_path in problem_files(bench, domain)[:ADL_PROBLEMS]:
             solve_and_write(bench, out, domain, problem_path, report, timeout)
+    # longer schedule plans for the benchmarks (the first problems need two steps)
+    for stem in ("probschedule-5-0",):
+        solve_and_write(
+            bench, out, "schedule", bench / "schedule" / f"{stem}.pddl", report, timeout
+        )
     statuses = verify_files(bench, out, report)
     for path, status in statuses.items():
         print(f"  {path.relative_to(out)}: {status}")

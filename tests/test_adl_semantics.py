@@ -18,7 +18,7 @@ import itertools
 from collections.abc import Iterator, Sequence
 
 from hypothesis import event, given, settings
-from strategies import OBJECTS, RandomTask, plans, random_adl_tasks
+from strategies import RandomTask, plans, random_adl_tasks
 
 from helm_cli.compiling.compiled import CompiledTask, compile_plan
 from helm_cli.loading.plans import parse_plan_text
@@ -32,6 +32,7 @@ from helm_cli.loading.task import (
     JunctionFormula,
     NotFormula,
     Task,
+    TypedName,
 )
 from helm_cli.semantics.abstract import AbstractChecker, ModelCheck, Verdict
 from helm_cli.semantics.beliefs import belief_check
@@ -48,56 +49,67 @@ def ground(atom: AtomSchema, binding: dict[str, str]) -> GroundAtom:
     return (atom.predicate, *(binding.get(t, t) for t in atom.args))
 
 
-def evaluate(f: Formula, binding: dict[str, str], true: frozenset[GroundAtom]) -> bool:
+def bindings(
+    task: Task, variables: Sequence[TypedName], binding: dict[str, str]
+) -> Iterator[dict[str, str]]:
+    """``binding`` extended by every choice of objects of the variables' types."""
+    pools = [
+        [
+            o
+            for o, t in {**task.domain.constants, **task.problem.objects}.items()
+            if any(task.domain.is_subtype(t, want) for want in v.types)
+        ]
+        for v in variables
+    ]
+    for objs in itertools.product(*pools):
+        yield {**binding, **dict(zip((v.name for v in variables), objs, strict=True))}
+
+
+def evaluate(task: Task, f: Formula, binding: dict[str, str], true: frozenset[GroundAtom]) -> bool:
     if isinstance(f, AtomFormula):
         if f.equality:
             left, right = (binding.get(t, t) for t in f.atom.args)
             return left == right
         return ground(f.atom, binding) in true
     if isinstance(f, NotFormula):
-        return not evaluate(f.argument, binding, true)
+        return not evaluate(task, f.argument, binding, true)
     if isinstance(f, JunctionFormula):
-        values = (evaluate(g, binding, true) for g in f.operands)
+        values = (evaluate(task, g, binding, true) for g in f.operands)
         return all(values) if f.conjunction else any(values)
     if isinstance(f, ImplyFormula):
-        return not evaluate(f.left, binding, true) or evaluate(f.right, binding, true)
-    assignments = (
-        {**binding, **dict(zip((v.name for v in f.variables), objs, strict=True))}
-        for objs in itertools.product(OBJECTS, repeat=len(f.variables))
-    )
-    values = (evaluate(f.body, b, true) for b in assignments)
+        return not evaluate(task, f.left, binding, true) or evaluate(task, f.right, binding, true)
+    values = (evaluate(task, f.body, b, true) for b in bindings(task, f.variables, binding))
     return all(values) if f.universal else any(values)
 
 
-def mentioned(f: Formula, binding: dict[str, str]) -> Iterator[GroundAtom]:
+def mentioned(task: Task, f: Formula, binding: dict[str, str]) -> Iterator[GroundAtom]:
     if isinstance(f, AtomFormula):
         if not f.equality:
             yield ground(f.atom, binding)
     elif isinstance(f, NotFormula):
-        yield from mentioned(f.argument, binding)
+        yield from mentioned(task, f.argument, binding)
     elif isinstance(f, JunctionFormula):
         for g in f.operands:
-            yield from mentioned(g, binding)
+            yield from mentioned(task, g, binding)
     elif isinstance(f, ImplyFormula):
-        yield from mentioned(f.left, binding)
-        yield from mentioned(f.right, binding)
+        yield from mentioned(task, f.left, binding)
+        yield from mentioned(task, f.right, binding)
     else:
-        for objs in itertools.product(OBJECTS, repeat=len(f.variables)):
-            inner = {**binding, **dict(zip((v.name for v in f.variables), objs, strict=True))}
-            yield from mentioned(f.body, inner)
+        for inner in bindings(task, f.variables, binding):
+            yield from mentioned(task, f.body, inner)
 
 
 def values(
-    f: Formula | None, binding: dict[str, str], state: State, hidden: frozenset[str]
+    task: Task, f: Formula | None, binding: dict[str, str], state: State, hidden: frozenset[str]
 ) -> set[bool]:
     """{True}: certainly true; {False}: certainly false; both: unknown (over the hidden atoms)."""
     if f is None:
         return {True}
-    unknown = sorted({a for a in mentioned(f, binding) if a[0] in hidden})
+    unknown = sorted({a for a in mentioned(task, f, binding) if a[0] in hidden})
     out = set()
     for bits in itertools.product((False, True), repeat=len(unknown)):
         extra = frozenset(a for a, b in zip(unknown, bits, strict=True) if b)
-        out.add(evaluate(f, binding, state | extra))
+        out.add(evaluate(task, f, binding, state | extra))
     return out
 
 
@@ -124,8 +136,7 @@ def effects(
         (None, binding, ConditionalEffect((), None, schema.add, schema.delete))
     ]
     for e in schema.effects:
-        for objs in itertools.product(OBJECTS, repeat=len(e.variables)):
-            inner = {**binding, **dict(zip((v.name for v in e.variables), objs, strict=True))}
+        for inner in bindings(task, e.variables, binding):
             out.append((e.condition, inner, e))
     return out
 
@@ -134,7 +145,7 @@ def successors(
     task: Task, step: Step, state: State, hidden: frozenset[str], strict: bool
 ) -> Iterator[State]:
     pre, binding = precondition(task, step)
-    holds = values(pre, binding, state, hidden)
+    holds = values(task, pre, binding, state, hidden)
     if holds == {False}:
         if not strict:
             yield state
@@ -143,7 +154,7 @@ def successors(
         yield state  # not applied
     choices = []
     for condition, inner, e in effects(task, step):
-        fires = values(condition, inner, state, hidden)
+        fires = values(task, condition, inner, state, hidden)
         adds = frozenset(ground(a, inner) for a in e.add if a.predicate not in hidden)
         dels = frozenset(ground(a, inner) for a in e.delete if a.predicate not in hidden)
         options = [(adds, dels)] if True in fires else []
@@ -169,7 +180,7 @@ def reference_valid(task: Task, plan: Sequence[Step], hidden: frozenset[str], st
     if task.problem.goal_condition is not None:
         goal_parts.append(task.problem.goal_condition)
     goal = JunctionFormula(True, tuple(goal_parts))
-    return any(True in values(goal, {}, s, hidden) for s in states)
+    return any(True in values(task, goal, {}, s, hidden) for s in states)
 
 
 def all_nodes(predicates: Sequence[str]) -> Iterator[frozenset[str]]:

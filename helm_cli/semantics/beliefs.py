@@ -17,10 +17,14 @@ from helm_cli.semantics.validation import Semantics
 
 
 def belief_check(
-    checker: AbstractChecker, actions: Sequence[GroundAction], lam: int, max_states: int = 1 << 16
+    checker: AbstractChecker,
+    actions: Sequence[GroundAction],
+    lam: int,
+    max_states: int = 1 << 16,
+    max_unknown: int = 16,
 ) -> ModelCheck:
     if checker.compiled.adl:
-        return adl_belief_check(checker, actions, lam, max_states)
+        return adl_belief_check(checker, actions, lam, max_states, max_unknown)
     steps, init, goal_pos, goal_neg = checker.view(actions, lam)
     belief = {init}
     strict = checker.semantics is Semantics.STRICT
@@ -49,9 +53,15 @@ def belief_check(
     return ModelCheck(Verdict.INVALID, "beliefs", "no reachable state satisfies the goal")
 
 
-def _outcomes(node: Node, state: int, hidden: int) -> set[bool]:
+class _TooManyUnknowns(Exception):
+    pass
+
+
+def _outcomes(node: Node, state: int, hidden: int, max_unknown: int = 16) -> set[bool]:
     """The values of ``node`` over every assignment of the hidden atoms it mentions."""
     atoms = list(bits(node.atoms() & hidden))
+    if len(atoms) > max_unknown:
+        raise _TooManyUnknowns(len(atoms))
     values = set()
     for assignment in product((0, 1), repeat=len(atoms)):
         extra = sum(1 << a for a, v in zip(atoms, assignment, strict=True) if v)
@@ -60,12 +70,32 @@ def _outcomes(node: Node, state: int, hidden: int) -> set[bool]:
 
 
 def adl_belief_check(
-    checker: AbstractChecker, actions: Sequence[GroundAction], lam: int, max_states: int = 1 << 16
+    checker: AbstractChecker,
+    actions: Sequence[GroundAction],
+    lam: int,
+    max_states: int = 1 << 16,
+    max_unknown: int = 16,
 ) -> ModelCheck:
     """SEMANTICS.md §7 read literally: states hold the visible atoms only; a formula is
     certainly true/false/unknown by enumerating its hidden atoms; an unknown precondition under
     noop may apply or not, and every effect whose condition is unknown may fire or not,
-    independently. The reference the fast checker in :mod:`.adl` is tested against."""
+    independently. The reference the fast checker in :mod:`.adl` is tested against; a formula
+    with more than ``max_unknown`` unknown atoms makes it UNDECIDED rather than run for ever."""
+    try:
+        return _adl_beliefs(checker, actions, lam, max_states, max_unknown)
+    except _TooManyUnknowns as exc:
+        return ModelCheck(
+            Verdict.UNDECIDED, "beliefs", f"a formula mentions {exc.args[0]} unknown atoms"
+        )
+
+
+def _adl_beliefs(
+    checker: AbstractChecker,
+    actions: Sequence[GroundAction],
+    lam: int,
+    max_states: int,
+    max_unknown: int,
+) -> ModelCheck:
     compiled = checker.compiled
     hidden = checker.hidden_atoms(lam)
     visible = ((1 << len(compiled.atoms)) - 1) & ~hidden
@@ -77,7 +107,7 @@ def adl_belief_check(
         ]
         successors: set[int] = set()
         for state in belief:
-            pre = _outcomes(action.precondition, state, hidden)
+            pre = _outcomes(action.precondition, state, hidden, max_unknown)
             if pre == {False}:
                 if not strict:
                     successors.add(state)
@@ -86,7 +116,11 @@ def adl_belief_check(
                 successors.add(state)  # "not applied"
             options: list[list[tuple[int, int]]] = []
             for condition, add, delete in effects:
-                fires = {True} if condition is None else _outcomes(condition, state, hidden)
+                fires = (
+                    {True}
+                    if condition is None
+                    else _outcomes(condition, state, hidden, max_unknown)
+                )
                 choice = [(add, delete)] if True in fires else []
                 if False in fires:
                     choice.append((0, 0))
@@ -101,6 +135,6 @@ def adl_belief_check(
         if len(successors) > max_states:
             return ModelCheck(Verdict.UNDECIDED, "beliefs", f"belief exceeded {max_states} states")
         belief = successors
-    if any(True in _outcomes(compiled.goal, state, hidden) for state in belief):
+    if any(True in _outcomes(compiled.goal, state, hidden, max_unknown) for state in belief):
         return ModelCheck(Verdict.VALID, "beliefs")
     return ModelCheck(Verdict.INVALID, "beliefs", "no reachable state satisfies the goal")

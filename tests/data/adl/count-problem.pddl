@@ -1,0 +1,5 @@
+(define (problem count-1)
+  (:domain count)
+  (:objects a b - passenger)
+  (:init (lift))
+  (:goal (forall (?p - passenger) (served ?p))))
