@@ -116,9 +116,18 @@ def validate(
     state = compiled.init
     noops: list[StepFailure] = []
     cost = sum(a.cost for a in actions)  # the plan as written, even where it fails
+    adl = compiled.adl
     for index, action in enumerate(actions, start=1):
-        if action.applicable(state):
-            state = action.progress(state) if action.adl else (state & action.keep) | action.add
+        if adl:
+            if action.applicable(state):
+                state = action.progress(state)
+                continue
+        elif (
+            action.equalities_hold
+            and state & action.pre_pos == action.pre_pos
+            and not state & action.pre_neg
+        ):
+            state = (state & action.keep) | action.add  # STRIPS: masks only
             continue
         noops.append(_failure(compiled, index, action, state))
         if semantics is Semantics.STRICT:
