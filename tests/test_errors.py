@@ -243,7 +243,7 @@ CASES: dict[str, Case] = {
         "32:60",
     ),
     "adl-unscoped-variable": domain(
-        "domain-adl-unscoped-variable.pddl", "undeclared variable '?o' in action 'drop'", "31:46"
+        "domain-adl-unscoped-variable.pddl", "undeclared variable '?o' in action 'drop'", "31:79"
     ),
     "adl-type-mismatch-when": domain(
         "domain-adl-type-mismatch-when.pddl",

@@ -71,6 +71,32 @@ class Locator:
             )
         return SourceLocation(self.file, token.line, token.column)
 
+    def unbound(self, scope: SList | None, variable: str) -> SourceLocation:
+        """Where ``variable`` is used outside every quantifier that declares it (the use that an
+        "undeclared variable" error is about), else its first occurrence."""
+
+        def walk(node: SList, bound: frozenset[str]) -> Token | None:
+            items = node.items
+            if node.head in {"forall", "exists"} and len(items) > 1 and isinstance(items[1], SList):
+                declared = {t.text for t in items[1].items if isinstance(t, Token)}
+                bound, items = bound | declared, items[2:]
+            elif node.head == ":action":
+                items = [i for i in items if not (isinstance(i, SList) and i is _params(node))]
+            for item in items:
+                if isinstance(item, Token):
+                    if item.text == variable and variable not in bound:
+                        return item
+                else:
+                    found = walk(item, bound)
+                    if found is not None:
+                        return found
+            return None
+
+        token = walk(scope, frozenset()) if scope is not None else None
+        if token is None:
+            return self.token(scope, variable)
+        return SourceLocation(self.file, token.line, token.column)
+
     def atom_node(self, scope: SList | None, predicate: str, args: tuple[str, ...]) -> SList | None:
         """The first list in ``scope`` that reads ``(predicate args...)``, else one headed by it."""
         candidates = [
@@ -103,6 +129,15 @@ class Locator:
             if is_type and token.text == type_name:
                 return SourceLocation(self.file, token.line, token.column)
         return self.token(scope, type_name)
+
+
+def _params(action: SList) -> SList | None:
+    items = action.items
+    for i, item in enumerate(items[:-1]):
+        if isinstance(item, Token) and item.text == ":parameters":
+            following = items[i + 1]
+            return following if isinstance(following, SList) else None
+    return None
 
 
 def _types_of(term: Any) -> tuple[str, ...]:
@@ -435,7 +470,7 @@ class DomainBuilder:
             if text not in variables:
                 raise PDDLSemanticError(
                     f"undeclared variable '{text}' in action '{action}'",
-                    self.loc.token(scope, text),
+                    self.loc.unbound(scope, text),
                     f"add '{text}' to the :parameters of '{action}'",
                 )
             return text, variables[text]
@@ -619,7 +654,7 @@ def build_problem(ast: Any, domain: Domain, locator: Locator, builder: DomainBui
             if text not in variables:
                 raise PDDLSemanticError(
                     f"undeclared variable '{text}' in the goal",
-                    locator.token(goal_scope, text),
+                    locator.unbound(goal_scope, text),
                     "declare it in the (forall ...) or (exists ...) around it",
                 )
             return text, variables[text]
