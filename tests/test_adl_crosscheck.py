@@ -36,6 +36,8 @@ def adl_root() -> Path:
     if explicit:
         return Path(explicit)
     ipc = Path(os.environ.get("HELM_BENCHMARKS", REPO.parent / "shared" / "benchmarks" / "ipc"))
+    if not ipc.is_absolute():  # `make` exports the default relative to the repository root
+        ipc = REPO / ipc
     return ipc.parent / "ipc-adl"
 
 

@@ -9,13 +9,12 @@ from __future__ import annotations
 
 import copy
 from collections.abc import Callable, Iterable, Iterator
-from dataclasses import dataclass
 from typing import Any
 
 from helm_cli.errors import PDDLSemanticError, SourceLocation, UnsupportedError
+from helm_cli.loading.locate import Locator
 from helm_cli.loading.normalise import OBJECT_ALIAS
-from helm_cli.loading.sexpr import SList, Token, find_token
-from helm_cli.loading.structure import typed_items
+from helm_cli.loading.sexpr import SList, Token
 from helm_cli.loading.task import (
     ROOT_TYPE,
     ActionSchema,
@@ -26,121 +25,18 @@ from helm_cli.loading.task import (
     Domain,
     EqualitySchema,
     Formula,
-    GroundAtom,
     ImplyFormula,
     JunctionFormula,
     LiteralSchema,
     NotFormula,
     PredicateSig,
-    Problem,
     QuantifiedFormula,
     TypedName,
     is_subtype,
 )
 
 
-@dataclass(frozen=True)
-class Locator:
-    """Finds source positions for names that the `pddl` AST no longer positions."""
-
-    file: str
-    define: SList
-
-    def section(self, keyword: str, name: str | None = None) -> SList | None:
-        for child in self.define.lists():
-            if child.head == keyword:
-                second = child.items[1] if len(child.items) > 1 else None
-                if name is None or (isinstance(second, Token) and second.text == name):
-                    return child
-        return None
-
-    def position(self, keyword: str, name: str) -> tuple[int, str]:
-        """Where ``name`` is declared in a typed-list section: a deterministic order for names
-        the `pddl` AST keeps in sets."""
-        section = self.section(keyword)
-        token = find_token(section, name) if section else None
-        return (token.offset if token else 0, name)
-
-    def token(self, scope: SList | None, text: str) -> SourceLocation:
-        token = find_token(scope, text) or find_token(self.define, text)
-        if token is None:
-            return (
-                SourceLocation(self.file, scope.line, scope.column)
-                if scope
-                else SourceLocation(self.file)
-            )
-        return SourceLocation(self.file, token.line, token.column)
-
-    def unbound(self, scope: SList | None, variable: str) -> SourceLocation:
-        """Where ``variable`` is used outside every quantifier that declares it (the use that an
-        "undeclared variable" error is about), else its first occurrence."""
-
-        def walk(node: SList, bound: frozenset[str]) -> Token | None:
-            items = node.items
-            if node.head in {"forall", "exists"} and len(items) > 1 and isinstance(items[1], SList):
-                declared = {t.text for t in items[1].items if isinstance(t, Token)}
-                bound, items = bound | declared, items[2:]
-            elif node.head == ":action":
-                items = [i for i in items if not (isinstance(i, SList) and i is _params(node))]
-            for item in items:
-                if isinstance(item, Token):
-                    if item.text == variable and variable not in bound:
-                        return item
-                else:
-                    found = walk(item, bound)
-                    if found is not None:
-                        return found
-            return None
-
-        token = walk(scope, frozenset()) if scope is not None else None
-        if token is None:
-            return self.token(scope, variable)
-        return SourceLocation(self.file, token.line, token.column)
-
-    def atom_node(self, scope: SList | None, predicate: str, args: tuple[str, ...]) -> SList | None:
-        """The first list in ``scope`` that reads ``(predicate args...)``, else one headed by it."""
-        candidates = [
-            node for node in (scope.walk() if scope else iter(())) if node.head == predicate
-        ]
-        for node in candidates:
-            if tuple(t.text for t in node.items[1:] if isinstance(t, Token)) == args:
-                return node
-        return candidates[0] if candidates else None
-
-    def atom(self, scope: SList | None, predicate: str, args: tuple[str, ...]) -> SourceLocation:
-        node = self.atom_node(scope, predicate, args)
-        if node is None:
-            return self.token(scope, predicate)
-        return SourceLocation(self.file, node.line, node.column)
-
-    def argument(
-        self, scope: SList | None, predicate: str, args: tuple[str, ...], index: int
-    ) -> SourceLocation:
-        """The ``index``-th (0-based) argument token of the atom, else the atom's ``(``."""
-        node = self.atom_node(scope, predicate, args)
-        item = node.items[index + 1] if node is not None and index + 1 < len(node.items) else None
-        if isinstance(item, Token):
-            return SourceLocation(self.file, item.line, item.column)
-        return self.atom(scope, predicate, args)
-
-    def type_token(self, scope: SList | None, type_name: str) -> SourceLocation:
-        """Where ``type_name`` is used as a type (after ``-``) in the typed list ``scope``."""
-        for token, is_type in typed_items(scope.items[1:] if scope else []):
-            if is_type and token.text == type_name:
-                return SourceLocation(self.file, token.line, token.column)
-        return self.token(scope, type_name)
-
-
-def _params(action: SList) -> SList | None:
-    items = action.items
-    for i, item in enumerate(items[:-1]):
-        if isinstance(item, Token) and item.text == ":parameters":
-            following = items[i + 1]
-            return following if isinstance(following, SList) else None
-    return None
-
-
-def _types_of(term: Any) -> tuple[str, ...]:
+def types_of(term: Any) -> tuple[str, ...]:
     tags = sorted(
         ROOT_TYPE if str(t) == OBJECT_ALIAS else str(t)
         for t in getattr(term, "type_tags", ()) or ()
@@ -163,7 +59,7 @@ class _AllOrNothing:
     """Marks that the effects just flattened came from ``(oneof (and EFFECTS) (and))``."""
 
 
-def _flatten_and(formula: Any, all_or_nothing: bool = False) -> Iterator[Any]:
+def flatten_and(formula: Any, all_or_nothing: bool = False) -> Iterator[Any]:
     """Conjuncts of ``formula``; with ``all_or_nothing``, the "all" branch of a FOND effect too.
 
     structure.py has already refused every other shape of ``oneof``.
@@ -174,10 +70,10 @@ def _flatten_and(formula: Any, all_or_nothing: bool = False) -> Iterator[Any]:
         return
     if isinstance(formula, And):
         for operand in formula.operands:
-            yield from _flatten_and(operand, all_or_nothing)
+            yield from flatten_and(operand, all_or_nothing)
     elif all_or_nothing and isinstance(formula, OneOf):
         yield _AllOrNothing()
-        yield from _flatten_and(formula.operands[0])
+        yield from flatten_and(formula.operands[0])
     else:
         yield formula
 
@@ -226,7 +122,7 @@ class DomainBuilder:
         }
         self.predicates: dict[str, PredicateSig] = {}
         self.constants = {
-            str(c.name): _types_of(c)[0]
+            str(c.name): types_of(c)[0]
             for c in sorted(
                 ast.constants, key=lambda c: locator.position(":constants", str(c.name))
             )
@@ -241,7 +137,7 @@ class DomainBuilder:
     def build(self) -> Domain:
         order = self._declaration_order(":predicates")
         for pred in sorted(self.ast.predicates, key=lambda p: order.get(str(p.name), (0, 0))):
-            params = tuple(TypedName(str(t.name), _types_of(t)) for t in pred.terms)
+            params = tuple(TypedName(str(t.name), types_of(t)) for t in pred.terms)
             for param in params:
                 self._check_types(param.types, None, "(:predicates ...)")
             self.predicates[str(pred.name)] = PredicateSig(
@@ -297,7 +193,7 @@ class DomainBuilder:
     def _action(self, action: Any) -> ActionSchema:
         name = str(action.name)
         scope = self.loc.section(":action", name)
-        params = tuple(TypedName(str(v.name), _types_of(v)) for v in action.parameters)
+        params = tuple(TypedName(str(v.name), types_of(v)) for v in action.parameters)
         for param in params:
             self._check_types(param.types, None, f"the parameters of action '{name}'")
         variables = {f"?{p.name}": p.types for p in params}
@@ -306,7 +202,7 @@ class DomainBuilder:
         conditions: list[Formula] = []
         resolve = self._action_resolver(name, scope)
         context = f"action '{name}'"
-        for part in _flatten_and(action.precondition):
+        for part in flatten_and(action.precondition):
             if not _is_literal(part):
                 conditions.append(self.formula(part, context, scope, variables, resolve))
                 continue
@@ -317,7 +213,7 @@ class DomainBuilder:
                 pre.append(literal)
         effects = _Effects()
         nondeterministic = False
-        for part in _flatten_and(action.effect, all_or_nothing=True):
+        for part in flatten_and(action.effect, all_or_nothing=True):
             if isinstance(part, _AllOrNothing):
                 nondeterministic = True
                 continue
@@ -375,13 +271,13 @@ class DomainBuilder:
         if isinstance(part, When):
             inner = self.formula(part.condition, context, scope, variables, resolve)
             joined = inner if condition is None else JunctionFormula(True, (condition, inner))
-            for operand in _flatten_and(part.effect):
+            for operand in flatten_and(part.effect):
                 self._effect(operand, action, scope, variables, resolve, out, bound, joined)
             return
         if isinstance(part, Forall):
             names = self._quantified(part.variables, scope)
             inner_vars = {**variables, **{n.name: n.types for n in names}}
-            for operand in _flatten_and(part.effect):
+            for operand in flatten_and(part.effect):
                 self._effect(
                     operand, action, scope, inner_vars, resolve, out, (*bound, *names), condition
                 )
@@ -406,7 +302,7 @@ class DomainBuilder:
 
     def _quantified(self, variables: Any, scope: SList | None) -> tuple[TypedName, ...]:
         names = tuple(
-            TypedName(f"?{v.name}", _types_of(v)) for v in sorted(variables, key=lambda v: v.name)
+            TypedName(f"?{v.name}", types_of(v)) for v in sorted(variables, key=lambda v: v.name)
         )
         for n in names:
             self._check_types(n.types, None, "a quantified variable")
@@ -578,116 +474,3 @@ def _signature(sig: PredicateSig) -> str:
         for p in sig.params
     )
     return f"({sig.name}{params})"
-
-
-def build_problem(ast: Any, domain: Domain, locator: Locator, builder: DomainBuilder) -> Problem:
-    from pddl.logic.base import Not
-    from pddl.logic.functions import EqualTo as FunctionEqualTo
-    from pddl.logic.predicates import Predicate
-
-    if str(ast.domain_name) != domain.name:
-        raise PDDLSemanticError(
-            f"problem is for domain '{ast.domain_name}', but the domain file defines "
-            f"'{domain.name}'",
-            locator.token(locator.section(":domain"), str(ast.domain_name)),
-            "pass the matching domain file",
-        )
-    objects: dict[str, str] = {}
-    objects_scope = locator.section(":objects")
-    for obj in sorted(ast.objects, key=lambda o: locator.position(":objects", str(o.name))):
-        t = _types_of(obj)[0]
-        builder._check_types((t,), objects_scope, "(:objects ...)")
-        objects[str(obj.name)] = t
-    known = {**domain.constants, **objects}
-    init_scope = locator.section(":init")
-    goal_scope = locator.section(":goal")
-
-    def check_objects(name: str, args: tuple[str, ...], scope: SList | None, context: str) -> None:
-        for i, arg in enumerate(args):
-            if arg not in known:
-                raise PDDLSemanticError(
-                    f"unknown object '{arg}' in {context}",
-                    locator.argument(scope, name, args, i),
-                    "declare it in (:objects ...) of the problem or (:constants ...) of the domain",
-                )
-
-    def check_function(name: str, args: tuple[str, ...]) -> None:
-        arity = domain.functions.get(name)
-        if arity is None:
-            declared = ", ".join(domain.functions) or "none"
-            raise PDDLSemanticError(
-                f"undeclared function '{name}' in the initial state",
-                locator.atom(init_scope, name, args),
-                f"declare it in (:functions ...) of the domain; declared: {declared}",
-            )
-        if arity != len(args):
-            raise PDDLSemanticError(
-                f"function '{name}' takes {arity} argument(s), {len(args)} given "
-                "in the initial state",
-                locator.atom(init_scope, name, args),
-                "check the function's declaration in (:functions ...) of the domain",
-            )
-
-    def ground(pred: Any, scope: SList | None, context: str) -> GroundAtom:
-        args = tuple(str(t.name) for t in pred.terms)
-        check_objects(str(pred.name), args, scope, context)
-        builder.check_atom(str(pred.name), [(known[a],) for a in args], args, scope, context)
-        return (str(pred.name), *args)
-
-    init: set[GroundAtom] = set()
-    values: dict[GroundAtom, float] = {}
-    for fact in ast.init:
-        if isinstance(fact, FunctionEqualTo):
-            function, value = fact.operands
-            fname, fargs = str(function.name), tuple(str(t.name) for t in function.terms)
-            check_function(fname, fargs)
-            check_objects(fname, fargs, init_scope, "the initial state")
-            values[(fname, *fargs)] = float(value.value)
-        elif isinstance(fact, Predicate):
-            init.add(ground(fact, init_scope, "the initial state"))
-
-    def resolve(term: Any, variables: dict[str, tuple[str, ...]]) -> tuple[str, tuple[str, ...]]:
-        from pddl.logic.terms import Variable
-
-        if isinstance(term, Variable):
-            text = f"?{term.name}"
-            if text not in variables:
-                raise PDDLSemanticError(
-                    f"undeclared variable '{text}' in the goal",
-                    locator.unbound(goal_scope, text),
-                    "declare it in the (forall ...) or (exists ...) around it",
-                )
-            return text, variables[text]
-        name = str(term.name)
-        if name not in known:
-            raise PDDLSemanticError(
-                f"unknown object '{name}' in the goal",
-                locator.token(goal_scope, name),
-                "declare it in (:objects ...) of the problem or (:constants ...) of the domain",
-            )
-        return name, (known[name],)
-
-    goal: list[tuple[GroundAtom, bool]] = []
-    conditions: list[Formula] = []
-    for part in _flatten_and(ast.goal):
-        positive = not isinstance(part, Not)
-        inner = part.argument if isinstance(part, Not) else part
-        if not isinstance(inner, Predicate):
-            conditions.append(builder.formula(part, "the goal", goal_scope, {}, resolve))
-            continue
-        goal.append((ground(inner, goal_scope, "the goal"), positive))
-    goal_condition: Formula | None = None
-    if len(conditions) == 1:
-        goal_condition = conditions[0]
-    elif conditions:
-        goal_condition = JunctionFormula(True, tuple(conditions))
-    return Problem(
-        name=str(ast.name),
-        file=locator.file,
-        domain_name=str(ast.domain_name),
-        objects=objects,
-        init=frozenset(init),
-        goal=tuple(dict.fromkeys(goal)),
-        function_values=values,
-        goal_condition=goal_condition,
-    )

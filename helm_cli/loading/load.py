@@ -7,8 +7,10 @@ from pathlib import Path
 
 from helm_cli.errors import HelmError, PDDLWarning, SourceLocation
 from helm_cli.loading import normalise, quirks, sexpr, structure
-from helm_cli.loading.build import DomainBuilder, Locator, build_problem
+from helm_cli.loading.build import DomainBuilder
+from helm_cli.loading.locate import Locator
 from helm_cli.loading.parse import parse_domain_text, parse_problem_text
+from helm_cli.loading.problem_build import build_problem
 from helm_cli.loading.task import Domain, Task
 
 
