@@ -41,8 +41,15 @@ from unified_planning.shortcuts import OneshotPlanner, PlanValidator, get_enviro
 REPO_ROOT = Path(__file__).resolve().parents[1]
 DOMAINS: tuple[str, ...] = ("barman", "rovers", "satellite", "sokoban", "woodworking")
 # ADL domains (../shared/benchmarks/ipc-adl) whose first problems get plans with --adl
-ADL_DOMAINS: tuple[str, ...] = ("airport-adl", "miconic-fulladl", "schedule", "assembly")
-ADL_PROBLEMS = 3
+ADL_DOMAINS: tuple[str, ...] = (
+    "airport-adl",
+    "miconic-fulladl",
+    "schedule",
+    "assembly",
+    "openstacks-opt08-adl",
+    "trucks",
+)
+ADL_PROBLEMS = 3  # openstacks and trucks: as many of these as Fast Downward solves in time
 PLANNER = "fast-downward"
 VALIDATOR = "sequential_plan_validator"
 TIMEOUT = 120.0

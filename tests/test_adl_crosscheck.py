@@ -1,6 +1,6 @@
 """ADL plan validation against unified-planning's validator, both ways.
 
-The stored Fast Downward plans of ADL domains (tests/data/plans/<domain>/, made by
+The stored Fast Downward plans of the six ADL domains (tests/data/plans/<domain>/, made by
 ``scripts/make_plans.py --adl``) and deterministic mutants of each (dropped steps, swapped
 neighbours, changed arguments) must get the same verdict from helm-cli's strict validation
 (``is_valid`` and ``validate``) as from ``sequential_plan_validator``, which evaluates the
@@ -23,12 +23,19 @@ from unified_planning.shortcuts import PlanValidator, get_environment
 from helm_cli.compiling.compiled import CompiledTask, compile_plan
 from helm_cli.errors import HelmError
 from helm_cli.loading.load import load_task
-from helm_cli.loading.plans import check_plan, parse_plan_text
+from helm_cli.loading.plans import check_plan, parse_plan_text, read_plan
 from helm_cli.semantics.validation import Semantics, is_valid, validate
 
 get_environment().credits_stream = None
 
-ADL_DOMAINS = ("airport-adl", "assembly", "miconic-fulladl", "schedule")
+ADL_DOMAINS = (
+    "airport-adl",
+    "assembly",
+    "miconic-fulladl",
+    "openstacks-opt08-adl",
+    "schedule",
+    "trucks",
+)
 
 
 def adl_root() -> Path:
@@ -62,7 +69,11 @@ def test_strict_validation_agrees_with_up(domain: str, problem: str) -> None:
     task = load_task(domain_file, problem_file)
     compiled = CompiledTask(task)
     up_problem = PDDLReader().parse_problem(str(domain_file), str(problem_file))
-    steps = read_steps((PLANS / domain / f"{problem}.plan").read_text(encoding="utf-8"))
+    stored = PLANS / domain / f"{problem}.plan"
+    steps = read_steps(stored.read_text(encoding="utf-8"))
+    plan = read_plan(stored)
+    result = validate(compiled, compile_plan(compiled, plan), Semantics.STRICT)
+    assert result.valid and result.cost == plan.declared_cost  # the plan's "; cost = N" line
 
     def accepts(candidate: list[tuple[str, tuple[str, ...]]]) -> bool:
         try:
