@@ -5,7 +5,7 @@ BIN := $(VENV)/bin
 HELM_BENCHMARKS ?= ../shared/benchmarks/ipc
 export HELM_BENCHMARKS
 
-.PHONY: install install-test demo test lint types pytest bench fmt clean
+.PHONY: install install-test demo test lint types pytest bench bench-paper fmt clean
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -16,9 +16,10 @@ $(VENV)/.base: pyproject.toml | $(BIN)/python
 	$(BIN)/python -m pip install -q -e .
 	touch $@
 
-# test extras: pytest, hypothesis, pytest-benchmark, mypy, ruff
+# test extras: pytest, hypothesis, pytest-benchmark, mypy, ruff; and the planners (the plan and
+# foils tests run Fast Downward, in separate processes; they skip when it is absent)
 $(VENV)/.test: pyproject.toml | $(BIN)/python
-	$(BIN)/python -m pip install -q -e '.[test]'
+	$(BIN)/python -m pip install -q -e '.[test,planners]'
 	touch $@ $(VENV)/.base
 
 # dev extras: test extras plus the optional GPL planners (separate processes, via unified-planning)
@@ -43,6 +44,11 @@ test: lint types pytest
 
 bench: $(VENV)/.test
 	$(BIN)/pytest benchmarks --benchmark-enable --benchmark-only --benchmark-columns=min,median,mean,ops,rounds -p no:randomly
+	$(MAKE) bench-paper
+
+# the HELM paper's table (helm-cli bench --suite paper): bench-out/table.md, runs.csv/json, greedy.png
+bench-paper: $(VENV)/.base
+	$(BIN)/helm-cli bench --suite paper --jobs 2 --plans tests/data/plans --out bench-out
 
 fmt: $(VENV)/.test
 	$(BIN)/ruff format helm_cli tests benchmarks scripts

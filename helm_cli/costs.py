@@ -10,7 +10,6 @@ costs; predicates it does not name keep their ``updates`` cost.
 from __future__ import annotations
 
 import math
-import tomllib
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from enum import Enum
@@ -125,7 +124,7 @@ COST_MODELS: Mapping[str, CostModel] = {"updates": updates_costs, "unit": unit_c
 
 def read_cost_file(path: str | Path, task: Task, predicates: Sequence[str]) -> dict[str, float]:
     file = str(path)
-    text = read_text(path)
+    text = read_text(path, "costs")
     data: object
     if file.endswith((".yaml", ".yml")):
         import yaml
@@ -143,6 +142,8 @@ def read_cost_file(path: str | Path, task: Task, predicates: Sequence[str]) -> d
                 "invalid YAML", location, "write 'predicate: cost' per line"
             ) from None
     else:
+        import tomllib  # only when a file is given
+
         try:
             data = tomllib.loads(text)
         except tomllib.TOMLDecodeError as exc:
@@ -174,7 +175,7 @@ def read_cost_file(path: str | Path, task: Task, predicates: Sequence[str]) -> d
             raise OptionError(
                 f"cost of '{key}' must be a finite non-negative number, got {value!r}",
                 where,
-                None,
+                f"e.g. {key} = 1.5 (0 makes revealing it free)",
             )
         if name in costs:
             costs[name] = float(value)

@@ -169,7 +169,8 @@ def write_abstract(
             uncertain.append(schema.name)
     fond = semantics is Semantics.NOOP and any("(oneof" in a for a in actions)
     reqs = [":strips", ":typing"] if typing else [":strips"]
-    if any(not lit.positive for a in domain.actions.values() for lit in a.pre):
+    negative_goal = any(not positive for _, positive in task.problem.goal)
+    if negative_goal or any(not lit.positive for a in domain.actions.values() for lit in a.pre):
         reqs.append(":negative-preconditions")
     if any(a.equalities for a in domain.actions.values()):
         reqs.append(":equality")

@@ -1,7 +1,11 @@
 """The only place that calls the `pddl` parser: turns its exceptions into located HelmErrors.
 
-`pddl` 0.5 sets ``sys.tracebacklimit = 0`` while it parses and leaves it there when the parse
-fails, which would hide tracebacks of real bugs later in the same process; we restore it.
+The parser is the ``Lark`` object `pddl`'s ``DomainParser``/``ProblemParser`` would build, with
+their transformers, made once per process and read from the grammar cache
+(``grammar_cache.py``) instead of compiling the grammar each time. We call it directly rather
+than through `pddl`'s ``__call__``, which sets ``sys.tracebacklimit = 0`` and leaves it there when
+the parse fails (hiding tracebacks of real bugs later in the process); the limit is restored
+here all the same.
 
 Lark reports where parsing stopped and which terminals it wanted; we name the whole offending
 symbol, say what was expected in PDDL words, and add what the positioned reader knows about
@@ -14,8 +18,9 @@ import re
 import sys
 from typing import Any
 
-from helm_cli.errors import PDDLSemanticError, PDDLSyntaxError, SourceLocation
+from helm_cli.errors import PDDLSemanticError, PDDLSyntaxError, SourceLocation, excerpt
 from helm_cli.loading import sexpr
+from helm_cli.loading.grammar_cache import build_lark
 
 _QUOTED = re.compile(r"'([^'\s]+)'")
 _REQUIREMENT = re.compile(r"(:[a-z][a-z-]*)")
@@ -28,10 +33,10 @@ _MAX_EXPECTED = 6
 def _parse(parser: Any, text: str, file: str) -> Any:
     saved = getattr(sys, "tracebacklimit", None)
     try:
-        return parser(text)
+        return parser.parse(text)
     except Exception as exc:  # the pddl library raises lark, pddl and plain errors alike
         # a failed parse can leave the transformer's state half-set: never reuse that parser
-        _PARSERS.pop(type(parser), None)
+        _PARSERS.pop(parser.options.start[0], None)
         raise _translate(exc, text, file, parser) from None
     finally:
         if saved is None:
@@ -91,7 +96,7 @@ def _syntax_error(exc: Any, text: str, file: str, terminals: dict[str, str]) -> 
         return _end_of_file(text, file, counted)
     line, column = int(exc.line), int(exc.column)
     symbol = sexpr.token_at(text, line, column)
-    found = symbol.text if symbol else _found_text(exc, text)
+    found = excerpt(symbol.text if symbol else _found_text(exc, text))
     if symbol is not None:
         line, column = symbol.line, symbol.column
     location = SourceLocation(file, line, column)
@@ -150,9 +155,8 @@ def _balance_note(balance: int) -> str:
 
 def _terminal_texts(parser: Any) -> dict[str, str]:
     """Terminal name → how to print it, from the `pddl` parser's Lark grammar."""
-    lark = getattr(parser, "_parser", None)
     texts: dict[str, str] = {}
-    for terminal in getattr(lark, "terminals", ()) or ():
+    for terminal in getattr(parser, "terminals", ()) or ():
         pattern = getattr(terminal, "pattern", None)
         if pattern is not None and getattr(pattern, "type", None) == "str":
             texts[str(terminal.name)] = f"'{pattern.value}'"
@@ -264,11 +268,12 @@ def _adl_problem_parser() -> type:
     return _ADL_PROBLEM_PARSER[0]
 
 
-_PARSERS: dict[type, Any] = {}
+_PARSERS: dict[str, Any] = {}  # start symbol -> lark parser with the `pddl` transformer
 
 
-def _parser(kind: type) -> Any:
-    """One parser per kind: building one compiles the lark grammar (0.1 to 0.3 s each time)."""
-    if kind not in _PARSERS:
-        _PARSERS[kind] = kind()
-    return _PARSERS[kind]
+def _parser(kind: Any) -> Any:
+    """The lark parser a `pddl` parser class would build, with its transformer, once per process
+    and from the grammar cache (``grammar_cache.py``) when it can be."""
+    if kind.start_symbol not in _PARSERS:
+        _PARSERS[kind.start_symbol] = build_lark(kind.start_symbol, kind.transformer_cls())
+    return _PARSERS[kind.start_symbol]

@@ -23,7 +23,11 @@ _TEMPORAL_HINT = "helm-cli explains classical plans: use instantaneous (:action 
 
 # head of a list → (the PDDL requirement that introduces it, hint)
 _UNSUPPORTED_HEADS: dict[str, tuple[str, str]] = {
-    "oneof": (":non-deterministic", "helm-cli handles deterministic actions only"),
+    "oneof": (
+        ":non-deterministic",
+        "helm-cli validates deterministic domains only; for an abstract model to validate "
+        "against, write it with 'helm-cli abstract ... --semantics strict' (noop writes FOND)",
+    ),
     "<": (":numeric-fluents", _NUMERIC_HINT),
     ">": (":numeric-fluents", _NUMERIC_HINT),
     "<=": (":numeric-fluents", _NUMERIC_HINT),

@@ -27,7 +27,6 @@ from dataclasses import dataclass
 from enum import Enum
 
 from helm_cli.compiling.compiled import CompiledTask, GroundAction
-from helm_cli.semantics.sat import encode_and_solve
 from helm_cli.semantics.validation import Semantics
 
 
@@ -151,7 +150,7 @@ class AbstractChecker:
                 )
                 return (
                     state,
-                    f"step {index} {s.action.text()} fails: {' '.join(unmet)} does not hold",
+                    f"step {index} {s.action.text()} fails: {', '.join(unmet)} does not hold",
                 )
             state = (state & ~s.delete) | s.add
         return state, ""
@@ -170,7 +169,7 @@ class AbstractChecker:
         if not (missing or present):
             return ""
         goals = self.compiled.texts(missing) + [f"(not {t})" for t in self.compiled.texts(present)]
-        return f"goal {' '.join(goals)} cannot be reached"
+        return f"goal {', '.join(goals)} cannot be reached"
 
     # noop: three-valued, witness, SAT -----------------------------------------
     def three_valued(
@@ -225,7 +224,7 @@ class AbstractChecker:
         why = c.texts(forced.false_pos) + [f"(not {t})" for t in c.texts(forced.true_neg)]
         why += c.unmet_equalities(forced.projected.action)
         step = f"step {forced.step} {forced.projected.action.text()}"
-        return f"{step} cannot apply, {' '.join(why)} being false"
+        return f"{step} cannot apply, {', '.join(why)} being false"
 
     def _noop(self, steps: list[ProjectedStep], init: int, gp: int, gn: int) -> ModelCheck:
         true, false, forced = self.three_valued(steps, init)
@@ -240,6 +239,8 @@ class AbstractChecker:
             return ModelCheck(Verdict.VALID, "three-valued")
         if self._witness(steps, init, gp, gn):
             return ModelCheck(Verdict.VALID, "witness")
+        from helm_cli.semantics.sat import encode_and_solve  # most checks never get here
+
         answer = encode_and_solve(
             [
                 (s.action.equalities_hold, s.pre_pos, s.pre_neg, s.add, s.delete, s.uncertain)

@@ -15,13 +15,7 @@ from enum import Enum
 from helm_cli.compiling.compiled import CompiledTask, GroundAction
 from helm_cli.compiling.formulas import failed_parts
 from helm_cli.loading.task import literal_text
-
-
-class Semantics(Enum):
-    """What happens to an action whose precondition does not hold (SEMANTICS.md §1)."""
-
-    NOOP = "noop"  # the paper's: the state stays as it is
-    STRICT = "strict"  # PDDL/VAL: the plan fails at that step
+from helm_cli.semantics import Semantics as Semantics  # re-exported: its home before
 
 
 class PlanStatus(Enum):
@@ -38,7 +32,7 @@ class StepFailure:
     unmet: tuple[str, ...]
 
     def describe(self) -> str:
-        return f"step {self.step} {self.action}: precondition {' '.join(self.unmet)} does not hold"
+        return f"step {self.step} {self.action}: precondition {', '.join(self.unmet)} does not hold"
 
 
 @dataclass(frozen=True)
@@ -65,7 +59,7 @@ class ValidationResult:
             return self.first_failure.describe()
         parts = []
         if self.unmet_goals:
-            parts.append(f"goal {' '.join(self.unmet_goals)} not reached")
+            parts.append(f"goal {', '.join(self.unmet_goals)} not reached")
         if self.first_failure is not None:
             parts.append(f"first no-op: {self.first_failure.describe()}")
         return "; ".join(parts)
@@ -115,14 +109,14 @@ def validate(
 ) -> ValidationResult:
     state = compiled.init
     noops: list[StepFailure] = []
-    cost = sum(a.cost for a in actions)  # the plan as written, even where it fails
+    cost = sum([a.cost for a in actions])  # the plan as written, even where it fails
     adl = compiled.adl
     for index, action in enumerate(actions, start=1):
         if adl:
             if action.applicable(state):
                 state = action.progress(state)
                 continue
-        elif (
+        elif (  # GroundAction.applicable, inlined: this loop is most of validating a plan
             action.equalities_hold
             and state & action.pre_pos == action.pre_pos
             and not state & action.pre_neg
