@@ -10,9 +10,10 @@ import subprocess
 import sys
 from pathlib import Path
 
+import click
 import pytest
 
-from helm_cli.cli.main import cli
+from helm_cli.cli.main import COMMANDS, cli
 from tests.conftest import benchmarks_root
 
 REPO = Path(__file__).resolve().parent.parent
@@ -103,17 +104,16 @@ def _section(name: str) -> str:
     return match.group(1)
 
 
-@pytest.mark.parametrize("name", sorted(cli.commands))
+@pytest.mark.parametrize("name", sorted(COMMANDS))  # the lazy registry: cli.commands is empty
 def test_synopsis_names_every_option(name: str) -> None:
     synopsis = _section(name)
-    command = cli.commands[name]
+    command = cli.get_command(click.Context(cli), name)
+    assert command is not None
     for param in command.params:
         if not param.opts or not param.opts[0].startswith("-") or param.name == "help":
             continue
-        if set(param.opts) & P_OPTIONS:
+        named = any(re.search(rf"(?<![\w-]){re.escape(o)}\b", synopsis) for o in param.opts)
+        if set(param.opts) & P_OPTIONS and not named:  # bench's --seed is its own, named
             assert "ℙ options" in synopsis, name
             continue
-        assert any(re.search(rf"(?<![\w-]){re.escape(o)}\b", synopsis) for o in param.opts), (
-            name,
-            param.opts,
-        )
+        assert named, (name, param.opts)
