@@ -385,3 +385,69 @@ def test_old_entries_are_pruned(cache: Path, monkeypatch: pytest.MonkeyPatch) ->
     for i in range(6):
         task_cache.put(hashlib.sha256(str(i).encode()).hexdigest(), task)
     assert len(list(cache.glob("task-*.pickle"))) == 3
+
+
+# warnings and ADL parsers through the caches ---------------------------------------------------
+
+ERRORS = REPO / "tests" / "errors"
+WARNED = (ERRORS / "domain-unsupported-forall.pddl", ERRORS / "base-problem.pddl")
+
+
+def test_a_cached_task_warns_as_the_fresh_load_did(
+    cache: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from helm_cli.errors import PDDLWarning
+    from helm_cli.loading import load
+
+    with pytest.warns(PDDLWarning) as fresh:
+        first = load_task(*WARNED)
+    assert first.warnings and len(list(cache.glob("task-*.pickle"))) == 1
+
+    def not_loaded(*_: object) -> Task:
+        raise AssertionError("the task was loaded again, not read from the cache")
+
+    monkeypatch.setattr(load, "_load_task", not_loaded)
+    with pytest.warns(PDDLWarning) as cached:
+        second = load_task(*WARNED)
+    assert second.warnings == first.warnings
+    assert [str(w.message) for w in cached] == [str(w.message) for w in fresh]
+    assert ":universal-preconditions" in str(cached[0].message)
+
+
+def test_a_real_process_prints_the_warnings_on_a_cache_hit_too(cache: Path) -> None:
+    env = {**os.environ, "HELM_CLI_CACHE_DIR": str(cache)}
+    env.pop("HELM_CLI_TASK_CACHE", None)
+    plan = ERRORS / "base.plan"
+    argv = [sys.executable, "-m", "helm_cli", "validate", *map(str, WARNED), str(plan)]
+    runs = [subprocess.run(argv, env=env, capture_output=True, text=True, cwd=REPO) for _ in "ab"]
+    assert len(list(cache.glob("task-*.pickle"))) == 1  # the second run was a hit
+    first, second = runs
+    assert first.returncode == second.returncode and first.returncode in (0, 1)
+    assert first.stderr.startswith(f"warning: {WARNED[0]}:32:24: "), first.stderr
+    assert second.stderr == first.stderr and second.stdout == first.stdout
+    as_json = subprocess.run([*argv, "--json"], env=env, capture_output=True, text=True, cwd=REPO)
+    assert "warning" not in as_json.stdout and as_json.stderr == first.stderr
+
+
+def test_the_cached_grammar_serves_the_adl_parsers(cache: Path) -> None:
+    """The subclassed transformers are bound to a parser read from the cache: an action without
+    a precondition and a quantified goal parse, as they would not with `pddl`'s own."""
+    from helm_cli.loading import parse
+
+    domain = (
+        "(define (domain d) (:requirements :strips :typing :universal-preconditions)"
+        " (:types t) (:predicates (p ?x - t)) (:action a :parameters (?x - t) :effect (p ?x)))"
+    )
+    problem = (
+        "(define (problem q) (:domain d) (:requirements :universal-preconditions)"
+        " (:objects o - t) (:init) (:goal (forall (?x - t) (p ?x))))"
+    )
+    for attempt in ("build", "read"):
+        parse._PARSERS.clear()
+        parsed = parse.parse_domain_text(domain, "d.pddl")
+        assert [str(a.name) for a in parsed.actions] == ["a"], attempt
+        assert parse.parse_problem_text(problem, "q.pddl") is not None, attempt
+        parsers = parse._PARSERS.values()
+        assert all(loaded_from_cache(p) for p in parsers) == (attempt == "read")
+    assert len(grammar_files(cache)) == 2
+    parse._PARSERS.clear()

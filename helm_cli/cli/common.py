@@ -14,6 +14,7 @@ import functools
 import os
 import signal
 import sys
+import warnings
 from collections.abc import Callable, Iterator, Sequence
 from enum import IntEnum
 from pathlib import Path
@@ -21,7 +22,7 @@ from typing import TYPE_CHECKING, Any, ParamSpec, Protocol, TypeVar
 
 import click
 
-from helm_cli.errors import HelmError, OptionError, SourceLocation, excerpt
+from helm_cli.errors import HelmError, OptionError, PDDLWarning, SourceLocation, excerpt
 from helm_cli.semantics import Semantics
 
 if TYPE_CHECKING:
@@ -198,13 +199,24 @@ class HelmGroup(click.Group):
         sys.exit(code if isinstance(code, int) else 0)
 
 
+def _show_warning(message: Warning | str, category: type[Warning], *_: Any, **__: Any) -> None:
+    """``warning: FILE:LINE:COL: ...``, one line on stderr; other warnings as Python shows them."""
+    if isinstance(message, PDDLWarning):
+        click.echo(f"warning: {excerpt(str(message), MESSAGE_LIMIT)}", err=True)
+    else:
+        click.echo(warnings.formatwarning(message, category, "", 0).strip(), err=True)
+
+
 def handle_errors(command: Callable[P, int]) -> Callable[P, None]:
     """Turn a command's return value into its exit code, HelmErrors into exit 2, Ctrl-C into 130."""
 
     @functools.wraps(command)
     def wrapper(*args: P.args, **kwargs: P.kwargs) -> None:
         try:
-            code = command(*args, **kwargs)
+            with warnings.catch_warnings():
+                warnings.simplefilter("always", PDDLWarning)
+                warnings.showwarning = _show_warning
+                code = command(*args, **kwargs)
         except HelmError as error:
             report_error(error)
             sys.exit(ExitCode.BAD_INPUT)

@@ -8,105 +8,58 @@ user's file, found through the positioned S-expression tree.
 from __future__ import annotations
 
 import copy
-from collections.abc import Iterable, Iterator
-from dataclasses import dataclass
+from collections.abc import Callable, Iterable, Iterator
 from typing import Any
 
-from helm_cli.errors import PDDLSemanticError, SourceLocation
-from helm_cli.loading.sexpr import SList, Token, find_token
-from helm_cli.loading.structure import typed_items
+from helm_cli.errors import PDDLSemanticError, SourceLocation, UnsupportedError
+from helm_cli.loading.locate import Locator
+from helm_cli.loading.normalise import OBJECT_ALIAS
+from helm_cli.loading.sexpr import SList, Token
 from helm_cli.loading.task import (
     ROOT_TYPE,
     ActionSchema,
+    AtomFormula,
     AtomSchema,
+    ConditionalEffect,
     CostTerm,
     Domain,
     EqualitySchema,
-    GroundAtom,
+    Formula,
+    ImplyFormula,
+    JunctionFormula,
     LiteralSchema,
+    NotFormula,
     PredicateSig,
-    Problem,
+    QuantifiedFormula,
     TypedName,
     is_subtype,
 )
 
 
-@dataclass(frozen=True)
-class Locator:
-    """Finds source positions for names that the `pddl` AST no longer positions."""
-
-    file: str
-    define: SList
-
-    def section(self, keyword: str, name: str | None = None) -> SList | None:
-        for child in self.define.lists():
-            if child.head == keyword:
-                second = child.items[1] if len(child.items) > 1 else None
-                if name is None or (isinstance(second, Token) and second.text == name):
-                    return child
-        return None
-
-    def position(self, keyword: str, name: str) -> tuple[int, str]:
-        """Where ``name`` is declared in a typed-list section: a deterministic order for names
-        the `pddl` AST keeps in sets."""
-        section = self.section(keyword)
-        token = find_token(section, name) if section else None
-        return (token.offset if token else 0, name)
-
-    def token(self, scope: SList | None, text: str) -> SourceLocation:
-        token = find_token(scope, text) or find_token(self.define, text)
-        if token is None:
-            return (
-                SourceLocation(self.file, scope.line, scope.column)
-                if scope
-                else SourceLocation(self.file)
-            )
-        return SourceLocation(self.file, token.line, token.column)
-
-    def atom_node(self, scope: SList | None, predicate: str, args: tuple[str, ...]) -> SList | None:
-        """The first list in ``scope`` that reads ``(predicate args...)``, else one headed by it."""
-        candidates = [
-            node for node in (scope.walk() if scope else iter(())) if node.head == predicate
-        ]
-        for node in candidates:
-            if tuple(t.text for t in node.items[1:] if isinstance(t, Token)) == args:
-                return node
-        return candidates[0] if candidates else None
-
-    def atom(self, scope: SList | None, predicate: str, args: tuple[str, ...]) -> SourceLocation:
-        node = self.atom_node(scope, predicate, args)
-        if node is None:
-            return self.token(scope, predicate)
-        return SourceLocation(self.file, node.line, node.column)
-
-    def argument(
-        self, scope: SList | None, predicate: str, args: tuple[str, ...], index: int
-    ) -> SourceLocation:
-        """The ``index``-th (0-based) argument token of the atom, else the atom's ``(``."""
-        node = self.atom_node(scope, predicate, args)
-        item = node.items[index + 1] if node is not None and index + 1 < len(node.items) else None
-        if isinstance(item, Token):
-            return SourceLocation(self.file, item.line, item.column)
-        return self.atom(scope, predicate, args)
-
-    def type_token(self, scope: SList | None, type_name: str) -> SourceLocation:
-        """Where ``type_name`` is used as a type (after ``-``) in the typed list ``scope``."""
-        for token, is_type in typed_items(scope.items[1:] if scope else []):
-            if is_type and token.text == type_name:
-                return SourceLocation(self.file, token.line, token.column)
-        return self.token(scope, type_name)
+def types_of(term: Any) -> tuple[str, ...]:
+    tags = sorted(
+        ROOT_TYPE if str(t) == OBJECT_ALIAS else str(t)
+        for t in getattr(term, "type_tags", ()) or ()
+    )
+    return tuple(dict.fromkeys(tags)) if tags else (ROOT_TYPE,)
 
 
-def _types_of(term: Any) -> tuple[str, ...]:
-    tags = sorted(str(t) for t in getattr(term, "type_tags", ()) or ())
-    return tuple(tags) if tags else (ROOT_TYPE,)
+Resolver = Callable[[Any, dict[str, tuple[str, ...]]], tuple[str, tuple[str, ...]]]
+
+
+def _is_literal(part: Any) -> bool:
+    from pddl.logic.base import Not
+    from pddl.logic.predicates import EqualTo, Predicate
+
+    inner = part.argument if isinstance(part, Not) else part
+    return isinstance(inner, Predicate | EqualTo)
 
 
 class _AllOrNothing:
     """Marks that the effects just flattened came from ``(oneof (and EFFECTS) (and))``."""
 
 
-def _flatten_and(formula: Any, all_or_nothing: bool = False) -> Iterator[Any]:
+def flatten_and(formula: Any, all_or_nothing: bool = False) -> Iterator[Any]:
     """Conjuncts of ``formula``; with ``all_or_nothing``, the "all" branch of a FOND effect too.
 
     structure.py has already refused every other shape of ``oneof``.
@@ -117,12 +70,45 @@ def _flatten_and(formula: Any, all_or_nothing: bool = False) -> Iterator[Any]:
         return
     if isinstance(formula, And):
         for operand in formula.operands:
-            yield from _flatten_and(operand, all_or_nothing)
+            yield from flatten_and(operand, all_or_nothing)
     elif all_or_nothing and isinstance(formula, OneOf):
         yield _AllOrNothing()
-        yield from _flatten_and(formula.operands[0])
+        yield from flatten_and(formula.operands[0])
     else:
         yield formula
+
+
+class _Effects:
+    """Effects collected while walking an action's :effect: unconditional literals, and one
+    conditional effect per (quantified variables, condition) in order of first appearance."""
+
+    def __init__(self) -> None:
+        self.plain: list[tuple[AtomSchema, bool]] = []
+        self.groups: dict[
+            tuple[tuple[TypedName, ...], Formula | None], list[tuple[AtomSchema, bool]]
+        ] = {}
+        self.cost: CostTerm | None = None
+
+    def add(
+        self,
+        bound: tuple[TypedName, ...],
+        condition: Formula | None,
+        atom: AtomSchema,
+        positive: bool,
+    ) -> None:
+        if not bound and condition is None:
+            self.plain.append((atom, positive))
+        else:
+            self.groups.setdefault((bound, condition), []).append((atom, positive))
+
+    def conditional(self) -> Iterator[ConditionalEffect]:
+        for (bound, condition), literals in self.groups.items():
+            yield ConditionalEffect(
+                bound,
+                condition,
+                tuple(dict.fromkeys(a for a, p in literals if p)),
+                tuple(dict.fromkeys(a for a, p in literals if not p)),
+            )
 
 
 class DomainBuilder:
@@ -130,11 +116,13 @@ class DomainBuilder:
         self.ast = ast
         self.loc = locator
         self.parent: dict[str, str] = {
-            str(k): (str(v) if v is not None else ROOT_TYPE) for k, v in (ast.types or {}).items()
+            str(k): (str(v) if v is not None and str(v) != OBJECT_ALIAS else ROOT_TYPE)
+            for k, v in (ast.types or {}).items()
+            if str(k) != OBJECT_ALIAS
         }
         self.predicates: dict[str, PredicateSig] = {}
         self.constants = {
-            str(c.name): _types_of(c)[0]
+            str(c.name): types_of(c)[0]
             for c in sorted(
                 ast.constants, key=lambda c: locator.position(":constants", str(c.name))
             )
@@ -149,7 +137,7 @@ class DomainBuilder:
     def build(self) -> Domain:
         order = self._declaration_order(":predicates")
         for pred in sorted(self.ast.predicates, key=lambda p: order.get(str(p.name), (0, 0))):
-            params = tuple(TypedName(str(t.name), _types_of(t)) for t in pred.terms)
+            params = tuple(TypedName(str(t.name), types_of(t)) for t in pred.terms)
             for param in params:
                 self._check_types(param.types, None, "(:predicates ...)")
             self.predicates[str(pred.name)] = PredicateSig(
@@ -205,37 +193,39 @@ class DomainBuilder:
     def _action(self, action: Any) -> ActionSchema:
         name = str(action.name)
         scope = self.loc.section(":action", name)
-        params = tuple(TypedName(str(v.name), _types_of(v)) for v in action.parameters)
+        params = tuple(TypedName(str(v.name), types_of(v)) for v in action.parameters)
         for param in params:
             self._check_types(param.types, None, f"the parameters of action '{name}'")
         variables = {f"?{p.name}": p.types for p in params}
         pre: list[LiteralSchema] = []
         equalities: list[EqualitySchema] = []
-        for part in _flatten_and(action.precondition):
+        conditions: list[Formula] = []
+        resolve = self._action_resolver(name, scope)
+        context = f"action '{name}'"
+        for part in flatten_and(action.precondition):
+            if not _is_literal(part):
+                conditions.append(self.formula(part, context, scope, variables, resolve))
+                continue
             literal = self._literal(part, name, scope, variables, "precondition")
             if isinstance(literal, EqualitySchema):
                 equalities.append(literal)
             else:
                 pre.append(literal)
-        add: list[AtomSchema] = []
-        delete: list[AtomSchema] = []
-        cost: CostTerm | None = None
+        effects = _Effects()
         nondeterministic = False
-        for part in _flatten_and(action.effect, all_or_nothing=True):
+        for part in flatten_and(action.effect, all_or_nothing=True):
             if isinstance(part, _AllOrNothing):
                 nondeterministic = True
                 continue
-            if type(part).__name__ == "Increase":
-                cost = self._cost(part, scope, variables)
-                continue
-            literal = self._literal(part, name, scope, variables, "effect")
-            if isinstance(literal, EqualitySchema):
-                raise PDDLSemanticError(
-                    "equality cannot be an effect",
-                    self.loc.token(scope, "="),
-                    "remove it from :effect",
-                )
-            (add if literal.positive else delete).append(literal.atom)
+            self._effect(part, name, scope, variables, resolve, effects, (), None)
+        add = [a for a, positive in effects.plain if positive]
+        delete = [a for a, positive in effects.plain if not positive]
+        cost = effects.cost
+        condition: Formula | None = None
+        if len(conditions) == 1:
+            condition = conditions[0]
+        elif conditions:
+            condition = JunctionFormula(True, tuple(conditions))
         return ActionSchema(
             name=name,
             params=tuple(TypedName(f"?{p.name}", p.types) for p in params),
@@ -246,6 +236,124 @@ class DomainBuilder:
             cost=cost,
             line=scope.line if scope else 0,
             nondeterministic=nondeterministic,
+            condition=condition,
+            effects=tuple(effects.conditional()),
+        )
+
+    def _action_resolver(self, action: str, scope: SList | None) -> Resolver:
+        def resolve(
+            term: Any, variables: dict[str, tuple[str, ...]]
+        ) -> tuple[str, tuple[str, ...]]:
+            return self._term(term, action, scope, variables)
+
+        return resolve
+
+    def _effect(
+        self,
+        part: Any,
+        action: str,
+        scope: SList | None,
+        variables: dict[str, tuple[str, ...]],
+        resolve: Resolver,
+        out: _Effects,
+        bound: tuple[TypedName, ...],
+        condition: Formula | None,
+    ) -> None:
+        """One effect of ``action``, under the quantified variables and condition around it."""
+        from pddl.logic.base import And
+        from pddl.logic.effects import Forall, When
+
+        context = f"action '{action}'"
+        if isinstance(part, And):
+            for operand in part.operands:
+                self._effect(operand, action, scope, variables, resolve, out, bound, condition)
+            return
+        if isinstance(part, When):
+            inner = self.formula(part.condition, context, scope, variables, resolve)
+            joined = inner if condition is None else JunctionFormula(True, (condition, inner))
+            for operand in flatten_and(part.effect):
+                self._effect(operand, action, scope, variables, resolve, out, bound, joined)
+            return
+        if isinstance(part, Forall):
+            names = self._quantified(part.variables, scope)
+            inner_vars = {**variables, **{n.name: n.types for n in names}}
+            for operand in flatten_and(part.effect):
+                self._effect(
+                    operand, action, scope, inner_vars, resolve, out, (*bound, *names), condition
+                )
+            return
+        if type(part).__name__ == "Increase":
+            if bound or condition is not None:
+                raise UnsupportedError(
+                    "an action cost inside 'when' or 'forall' is not supported (:action-costs)",
+                    self.loc.token(scope, "increase"),
+                    "give the action one unconditional (increase (total-cost) ...)",
+                )
+            out.cost = self._cost(part, scope, variables)
+            return
+        literal = self._literal(part, action, scope, variables, "effect")
+        if isinstance(literal, EqualitySchema):
+            raise PDDLSemanticError(
+                "equality cannot be an effect",
+                self.loc.token(scope, "="),
+                "remove it from :effect",
+            )
+        out.add(bound, condition, literal.atom, literal.positive)
+
+    def _quantified(self, variables: Any, scope: SList | None) -> tuple[TypedName, ...]:
+        names = tuple(
+            TypedName(f"?{v.name}", types_of(v)) for v in sorted(variables, key=lambda v: v.name)
+        )
+        for n in names:
+            self._check_types(n.types, None, "a quantified variable")
+        return names
+
+    def formula(
+        self,
+        part: Any,
+        context: str,
+        scope: SList | None,
+        variables: dict[str, tuple[str, ...]],
+        resolve: Resolver,
+    ) -> Formula:
+        """The checked ADL formula: every atom is declared, of the right arity and argument
+        types, with its variables in scope (parameters, then the quantifiers around it)."""
+        from pddl.logic.base import And, ExistsCondition, ForallCondition, Imply, Not, Or
+        from pddl.logic.predicates import EqualTo, Predicate
+
+        if isinstance(part, Not):
+            return NotFormula(self.formula(part.argument, context, scope, variables, resolve))
+        if isinstance(part, And | Or):
+            return JunctionFormula(
+                isinstance(part, And),
+                tuple(self.formula(o, context, scope, variables, resolve) for o in part.operands),
+            )
+        if isinstance(part, Imply):
+            left, right = part.operands[0], part.operands[-1]
+            if len(part.operands) > 2:  # pddl folds (imply a b c) never; keep the PDDL reading
+                right = Imply(*part.operands[1:])
+            return ImplyFormula(
+                self.formula(left, context, scope, variables, resolve),
+                self.formula(right, context, scope, variables, resolve),
+            )
+        if isinstance(part, ExistsCondition | ForallCondition):
+            names = self._quantified(part.variables, scope)
+            inner = {**variables, **{n.name: n.types for n in names}}
+            body = self.formula(part.condition, context, scope, inner, resolve)
+            return QuantifiedFormula(isinstance(part, ForallCondition), names, body)
+        if isinstance(part, EqualTo):
+            left, _ = resolve(part.left, variables)
+            right, _ = resolve(part.right, variables)
+            return AtomFormula(AtomSchema("=", (left, right)))
+        if isinstance(part, Predicate):
+            args = tuple(resolve(t, variables) for t in part.terms)
+            atom = AtomSchema(str(part.name), tuple(a for a, _ in args))
+            self.check_atom(atom.predicate, [t for _, t in args], atom.args, scope, context)
+            return AtomFormula(atom)
+        raise UnsupportedError(
+            f"'{part}' is not supported in a condition of {context}",
+            self.loc.token(scope, str(part).split()[0].strip("(")),
+            "conditions are PDDL formulas over predicates (and, or, not, imply, exists, forall, =)",
         )
 
     def _term(
@@ -258,7 +366,7 @@ class DomainBuilder:
             if text not in variables:
                 raise PDDLSemanticError(
                     f"undeclared variable '{text}' in action '{action}'",
-                    self.loc.token(scope, text),
+                    self.loc.unbound(scope, text),
                     f"add '{text}' to the :parameters of '{action}'",
                 )
             return text, variables[text]
@@ -366,90 +474,3 @@ def _signature(sig: PredicateSig) -> str:
         for p in sig.params
     )
     return f"({sig.name}{params})"
-
-
-def build_problem(ast: Any, domain: Domain, locator: Locator, builder: DomainBuilder) -> Problem:
-    from pddl.logic.base import Not
-    from pddl.logic.functions import EqualTo as FunctionEqualTo
-    from pddl.logic.predicates import Predicate
-
-    if str(ast.domain_name) != domain.name:
-        raise PDDLSemanticError(
-            f"problem is for domain '{ast.domain_name}', but the domain file defines "
-            f"'{domain.name}'",
-            locator.token(locator.section(":domain"), str(ast.domain_name)),
-            "pass the matching domain file",
-        )
-    objects: dict[str, str] = {}
-    objects_scope = locator.section(":objects")
-    for obj in sorted(ast.objects, key=lambda o: locator.position(":objects", str(o.name))):
-        t = _types_of(obj)[0]
-        builder._check_types((t,), objects_scope, "(:objects ...)")
-        objects[str(obj.name)] = t
-    known = {**domain.constants, **objects}
-    init_scope = locator.section(":init")
-    goal_scope = locator.section(":goal")
-
-    def check_objects(name: str, args: tuple[str, ...], scope: SList | None, context: str) -> None:
-        for i, arg in enumerate(args):
-            if arg not in known:
-                raise PDDLSemanticError(
-                    f"unknown object '{arg}' in {context}",
-                    locator.argument(scope, name, args, i),
-                    "declare it in (:objects ...) of the problem or (:constants ...) of the domain",
-                )
-
-    def check_function(name: str, args: tuple[str, ...]) -> None:
-        arity = domain.functions.get(name)
-        if arity is None:
-            declared = ", ".join(domain.functions) or "none"
-            raise PDDLSemanticError(
-                f"undeclared function '{name}' in the initial state",
-                locator.atom(init_scope, name, args),
-                f"declare it in (:functions ...) of the domain; declared: {declared}",
-            )
-        if arity != len(args):
-            raise PDDLSemanticError(
-                f"function '{name}' takes {arity} argument(s), {len(args)} given "
-                "in the initial state",
-                locator.atom(init_scope, name, args),
-                "check the function's declaration in (:functions ...) of the domain",
-            )
-
-    def ground(pred: Any, scope: SList | None, context: str) -> GroundAtom:
-        args = tuple(str(t.name) for t in pred.terms)
-        check_objects(str(pred.name), args, scope, context)
-        builder.check_atom(str(pred.name), [(known[a],) for a in args], args, scope, context)
-        return (str(pred.name), *args)
-
-    init: set[GroundAtom] = set()
-    values: dict[GroundAtom, float] = {}
-    for fact in ast.init:
-        if isinstance(fact, FunctionEqualTo):
-            function, value = fact.operands
-            fname, fargs = str(function.name), tuple(str(t.name) for t in function.terms)
-            check_function(fname, fargs)
-            check_objects(fname, fargs, init_scope, "the initial state")
-            values[(fname, *fargs)] = float(value.value)
-        elif isinstance(fact, Predicate):
-            init.add(ground(fact, init_scope, "the initial state"))
-    goal: list[tuple[GroundAtom, bool]] = []
-    for part in _flatten_and(ast.goal):
-        positive = not isinstance(part, Not)
-        inner = part.argument if isinstance(part, Not) else part
-        if not isinstance(inner, Predicate):
-            raise PDDLSemanticError(
-                f"unsupported goal element '{part}'",
-                locator.token(goal_scope, "("),
-                "use a conjunction of literals",
-            )
-        goal.append((ground(inner, goal_scope, "the goal"), positive))
-    return Problem(
-        name=str(ast.name),
-        file=locator.file,
-        domain_name=str(ast.domain_name),
-        objects=objects,
-        init=frozenset(init),
-        goal=tuple(dict.fromkeys(goal)),
-        function_values=values,
-    )

@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
+import warnings
 from typing import TYPE_CHECKING
 
-from helm_cli.errors import HelmError, SourceLocation
+from helm_cli.errors import HelmError, PDDLWarning, SourceLocation
 from helm_cli.loading import task_cache
 from helm_cli.loading.task import Domain, Task
 
@@ -28,8 +29,10 @@ _TEXT_KINDS: dict[str, tuple[str, str]] = {
 if TYPE_CHECKING:
     from pathlib import Path
 
-    from helm_cli.loading.build import DomainBuilder, Locator
+    from helm_cli.loading.build import DomainBuilder
+    from helm_cli.loading.locate import Locator
     from helm_cli.loading.normalise import TextPass
+    from helm_cli.loading.quirks import Warning_
 
 # The checking modules (and through them `pddl` and lark) are imported on first use: a task
 # from the task cache needs none of them.
@@ -88,14 +91,18 @@ def _decode_with_comments(data: bytes, file: str, kind: str) -> str:
 
 def _prepare(
     path: str | Path, passes: tuple[TextPass, ...], kind: str, raw: str | None = None
-) -> tuple[str, Locator]:
-    from helm_cli.loading import sexpr, structure
-    from helm_cli.loading.build import Locator
+) -> tuple[str, Locator, Locator]:
+    """The text for `pddl`, a locator into it, and one into the user's (lower-cased) text: the
+    passes keep the positions of what they do not touch, the quirks are judged on the original."""
+    from helm_cli.loading import normalise, sexpr, structure
+    from helm_cli.loading.locate import Locator
 
     file = str(path)
-    text = normalise_text(read_text(path) if raw is None else raw, passes)
+    original = normalise.lowercase(read_text(path) if raw is None else raw)
+    text = normalise_text(original, passes)
     define = structure.define_block(sexpr.read(text), file, kind)
-    return text, Locator(file, define)
+    user = structure.define_block(sexpr.read(original), file, kind)
+    return text, Locator(file, define), Locator(file, user)
 
 
 def normalise_text(text: str, passes: tuple[TextPass, ...]) -> str:
@@ -106,19 +113,28 @@ def normalise_text(text: str, passes: tuple[TextPass, ...]) -> str:
 
 def _load_domain(
     path: str | Path, allow_nondeterministic: bool = False, raw: str | None = None
-) -> tuple[Domain, DomainBuilder]:
-    from helm_cli.loading import normalise, structure
+) -> tuple[Domain, DomainBuilder, list[Warning_], set[str]]:
+    from helm_cli.loading import normalise, quirks, structure
     from helm_cli.loading.build import DomainBuilder
     from helm_cli.loading.parse import parse_domain_text
 
-    text, locator = _prepare(path, normalise.DOMAIN_PASSES, "domain", raw)
-    structure.check_domain_structure(locator.file, locator.define, allow_nondeterministic)
+    text, locator, user = _prepare(path, normalise.DOMAIN_PASSES, "domain", raw)
+    structure.check_domain_structure(locator.file, user.define, allow_nondeterministic)
     builder = DomainBuilder(parse_domain_text(text, locator.file), locator)
-    return builder.build(), builder
+    found = quirks.domain_warnings(locator.file, user.define)
+    # a requirement the domain uses without declaring is reported there, not again for the problem
+    known = quirks.declared_requirements(user.define) | quirks.used_requirements(user.define)
+    return builder.build(), builder, found, known
 
 
 def load_domain(path: str | Path) -> Domain:
     return _load_domain(path)[0]
+
+
+def _emit(found: tuple[Warning_, ...] | list[Warning_]) -> None:
+    """Each quirk once per load, as a :class:`PDDLWarning` the CLI prints on stderr."""
+    for location, message in found:
+        warnings.warn(PDDLWarning(message, location), stacklevel=3)
 
 
 def load_task(
@@ -128,6 +144,7 @@ def load_task(
 
     A FOND action's effects are all-or-nothing: only :class:`AbstractChecker` (which treats such
     an action as uncertain) decides plans in such a task; concrete validation would ignore it.
+    A task's warnings are kept in it (and so in the task cache): a cached load warns the same.
     """
     try:
         texts = read_text(domain_path), read_text(problem_path)
@@ -135,12 +152,15 @@ def load_task(
             str(domain_path), texts[0], str(problem_path), texts[1], allow_nondeterministic
         )
     except (HelmError, OSError):  # report unreadable files in the usual order, uncached
-        return _load_task(domain_path, problem_path, allow_nondeterministic)
-    cached = task_cache.get(key)
-    if cached is not None:
-        return cached
-    task = _load_task(domain_path, problem_path, allow_nondeterministic, texts)
-    task_cache.put(key, task)
+        task = _load_task(domain_path, problem_path, allow_nondeterministic)
+    else:
+        cached = task_cache.get(key)
+        if cached is not None:
+            task = cached
+        else:
+            task = _load_task(domain_path, problem_path, allow_nondeterministic, texts)
+            task_cache.put(key, task)
+    _emit(task.warnings)
     return task
 
 
@@ -150,12 +170,14 @@ def _load_task(
     allow_nondeterministic: bool,
     texts: tuple[str, str] | tuple[None, None] = (None, None),
 ) -> Task:
-    from helm_cli.loading import normalise, structure
-    from helm_cli.loading.build import build_problem
+    from helm_cli.loading import normalise, quirks, structure
     from helm_cli.loading.parse import parse_problem_text
+    from helm_cli.loading.problem_build import build_problem
 
-    domain, builder = _load_domain(domain_path, allow_nondeterministic, texts[0])
-    text, locator = _prepare(problem_path, normalise.PROBLEM_PASSES, "problem", texts[1])
-    structure.check_problem_structure(locator.file, locator.define)
+    domain, builder, found, declared = _load_domain(domain_path, allow_nondeterministic, texts[0])
+    text, locator, user = _prepare(problem_path, normalise.PROBLEM_PASSES, "problem", texts[1])
+    structure.check_problem_structure(locator.file, user.define)
     ast = parse_problem_text(text, locator.file)
-    return Task(domain, build_problem(ast, domain, locator, builder.relocated(locator)))
+    problem = build_problem(ast, domain, locator, builder.relocated(locator))
+    found += quirks.problem_warnings(locator.file, user.define, declared)
+    return Task(domain, problem, tuple(found))
