@@ -27,6 +27,15 @@ DEMO_FOIL = REPO / "foils" / "rover-battery-direct.plan"
 N = 22  # predicates q1..qN: blind and astar would need minutes, greedy needs milliseconds
 
 
+def release(writer: int) -> None:
+    """Close the pipe a moment after the signal. A SIGINT that lands between the process's
+    open() and its read() only sets Python's flag, and the read then blocks until the pipe
+    closes; Python acts on the flag as soon as read() returns, so the Ctrl-C is still handled
+    while loading (one that lands during the read interrupts it at once)."""
+    time.sleep(0.2)
+    os.close(writer)
+
+
 def open_writer(fifo: Path) -> int:
     """Open the pipe's writing end once the process has opened it for reading: from then on
     the process is blocked reading the file, i.e. loading."""
@@ -60,8 +69,8 @@ def test_ctrl_c_while_loading_exits_130(tmp_path: Path, command: str) -> None:
         os.write(writer, b"(define (domain rover-battery)\n")  # half a file: still loading
         terminal.wait_for("loading")  # the progress line, on a terminal, from loading on
         terminal.interrupt()
+        release(writer)
         code, out, shown = terminal.finish()
-        os.close(writer)
     finally:
         terminal.kill()
     assert code == 130, shown
@@ -88,8 +97,8 @@ def test_ctrl_c_while_loading_without_a_terminal(tmp_path: Path) -> None:
     try:
         writer = open_writer(fifo)
         process.send_signal(2)
+        release(writer)
         out, err = process.communicate(timeout=WAIT)
-        os.close(writer)
     finally:
         if process.poll() is None:
             process.kill()

@@ -72,6 +72,7 @@ def test_examples_print_what_the_readme_shows(
             pytest.skip(f"IPC benchmarks not found at {root}")
         command = command.replace("$HELM_BENCHMARKS", str(root))
     out_folder = str(tmp_path / "out")
+    Path(out_folder).mkdir()  # as in a clone, where `out/` is the examples' (git-ignored) folder
     args = []
     for word in shlex.split(command.replace("out/", out_folder + "/"))[1:]:
         # the shell would expand a pattern such as foils/grocery-*.plan
