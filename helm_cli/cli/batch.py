@@ -21,7 +21,14 @@ from typing import Any, TextIO
 import click
 from rich.progress import Progress
 
-from helm_cli.cli.common import ExitCode, handle_errors, input_file, stderr
+from helm_cli.cli.common import (
+    ExitCode,
+    check_executor_options,
+    executor_options,
+    handle_errors,
+    input_file,
+    stderr,
+)
 from helm_cli.cli.explain import exit_code
 from helm_cli.errors import HelmError, OptionError
 from helm_cli.executors import (
@@ -179,20 +186,7 @@ def _write_atomically(path: str, text: str) -> None:
 
 @click.command("batch")
 @click.argument("manifest", type=input_file)
-@click.option(
-    "--jobs",
-    "-j",
-    type=click.IntRange(min=1),
-    default=1,
-    show_default=True,
-    help="Parallel local worker processes (at least 1).",
-)
-@click.option(
-    "--scheduler",
-    metavar="ADDRESS",
-    help="Run the lines on a Dask cluster: tcp://HOST:PORT of a 'dask scheduler', "
-    "or local:N to start N local worker processes (needs helm-cli[cluster]).",
-)
+@executor_options("lines")
 @click.option(
     "--retries",
     type=click.IntRange(min=0),
@@ -229,8 +223,7 @@ def batch_command(
     Exit 0 if every line explained, else 1; with --expect, 0 if nothing changed, else 1;
     3 when interrupted (Ctrl-C, SIGTERM), keeping the finished lines.
     """
-    if scheduler and ctx.get_parameter_source("jobs") is not click.core.ParameterSource.DEFAULT:
-        raise OptionError("--jobs and --scheduler exclude each other", None, "give one of them")
+    check_executor_options(ctx, scheduler)
     if expect and write_expected:
         raise OptionError(
             "--expect and --write-expected exclude each other", None, "give one of them"

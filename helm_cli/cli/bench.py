@@ -16,7 +16,15 @@ from helm_cli.benchmarks.runner import BenchConfig, run_suite
 from helm_cli.benchmarks.sources import cached_plan, library_foils, planner_available, planner_plan
 from helm_cli.benchmarks.suites import SUITES, discover
 from helm_cli.benchmarks.summary import summarise
-from helm_cli.cli.common import ExitCode, emit_json, handle_errors, json_option, stderr
+from helm_cli.cli.common import (
+    ExitCode,
+    check_executor_options,
+    emit_json,
+    executor_options,
+    handle_errors,
+    json_option,
+    stderr,
+)
 from helm_cli.errors import OptionError
 from helm_cli.executors import ExecutorSpec
 from helm_cli.outputs import check_writable
@@ -62,19 +70,7 @@ def _methods(text: str, suite_methods: tuple[tuple[str, str], ...]) -> tuple[tup
     show_default=True,
     help="Per run, s (0: no limit).",
 )
-@click.option(
-    "--jobs",
-    "-j",
-    type=click.IntRange(min=1),
-    default=1,
-    show_default=True,
-    help="Problems in parallel local processes.",
-)
-@click.option(
-    "--scheduler",
-    metavar="ADDRESS",
-    help="Run the problems on a Dask cluster: tcp://HOST:PORT, or local:N (helm-cli[cluster]).",
-)
+@executor_options("problems")
 @click.option("--seed", type=int, default=0, show_default=True, help="Seeds ℙ and the foils.")
 @click.option(
     "--out",
@@ -114,8 +110,7 @@ def bench_command(
     as_json: bool,
 ) -> int:
     """Run a benchmark suite; write table.md, runs.csv, runs.json and greedy.png into --out."""
-    if scheduler and ctx.get_parameter_source("jobs") is not click.core.ParameterSource.DEFAULT:
-        raise OptionError("--jobs and --scheduler exclude each other", None, "give one of them")
+    check_executor_options(ctx, scheduler)
     chosen = SUITES[suite]
     sizes = _ints(foils, "--foils")
     picked = _methods(methods, chosen.methods)

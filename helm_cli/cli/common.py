@@ -298,6 +298,35 @@ def exclusive(*options: tuple[str, object]) -> None:
         )
 
 
+def executor_options(unit: str) -> Callable[[Callable[P, R]], Callable[P, R]]:
+    """``--jobs`` and ``--scheduler``: batch and bench run on one executor layer, so they take
+    its options alike (checked together by :func:`check_executor_options`)."""
+
+    def decorate(command: Callable[P, R]) -> Callable[P, R]:
+        command = click.option(
+            "--scheduler",
+            metavar="ADDRESS",
+            help=f"Run the {unit} on a Dask cluster: tcp://HOST:PORT of a 'dask scheduler', "
+            "or local:N to start N local worker processes (needs helm-cli[cluster]).",
+        )(command)
+        return click.option(
+            "--jobs",
+            "-j",
+            type=click.IntRange(min=1),
+            default=1,
+            show_default=True,
+            help=f"Run the {unit} in this many parallel local processes (at least 1).",
+        )(command)
+
+    return decorate
+
+
+def check_executor_options(ctx: click.Context, scheduler: str | None) -> None:
+    """``--jobs`` has a default, so only an explicit one conflicts with ``--scheduler``."""
+    if scheduler and ctx.get_parameter_source("jobs") is not click.core.ParameterSource.DEFAULT:
+        raise OptionError("--jobs and --scheduler exclude each other", None, "give one of them")
+
+
 def requires(option: str, given: object, needed: str, present: bool) -> None:
     """``option`` only means something together with ``needed``."""
     if given not in (None, False, ()) and not present:
