@@ -26,13 +26,18 @@ Under ``strict`` the projection is deterministic and a plain progression is exac
 from __future__ import annotations
 
 from collections import OrderedDict
-from collections.abc import Sequence
-from dataclasses import dataclass
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
 from enum import Enum
+from functools import cached_property
+from typing import TYPE_CHECKING
 
 from helm_cli.compiling.compiled import CompiledTask, GroundAction
 from helm_cli.semantics.sat import EncodedStep
 from helm_cli.semantics.validation import Semantics
+
+if TYPE_CHECKING:
+    from helm_cli.semantics.incremental import PlanFormula
 
 
 class Verdict(Enum):
@@ -43,15 +48,27 @@ class Verdict(Enum):
 
 @dataclass(frozen=True)
 class ModelCheck:
-    """The answer for one plan in one model, with how it was decided and, if invalid, why."""
+    """The answer for one plan in one model, with how it was decided and, if invalid, why.
+
+    ``why`` may be a function: wording a failure costs a full pass over the plan, and searches
+    read only verdicts, so the words are made the first time :attr:`reason` is read.
+    """
 
     verdict: Verdict
     method: str
-    reason: str = ""
+    why: str | Callable[[], str] = field(default="", compare=False)
+
+    @cached_property
+    def reason(self) -> str:
+        return self.why if isinstance(self.why, str) else self.why()
 
     @property
     def valid(self) -> bool:
         return self.verdict is Verdict.VALID
+
+    def __reduce__(self) -> tuple[type[ModelCheck], tuple[Verdict, str, str]]:
+        """Pickled (to a worker process, the task cache) with its words made."""
+        return (ModelCheck, (self.verdict, self.method, self.reason))
 
 
 @dataclass(frozen=True, slots=True)
@@ -71,7 +88,7 @@ class ForcedNoop:
     """A step that certainly cannot apply: the literals certainly violated before it."""
 
     step: int
-    projected: ProjectedStep
+    action: GroundAction
     false_pos: int
     true_neg: int
 
@@ -81,6 +98,7 @@ DEFAULT_CONFLICT_BUDGET = 100_000
 # one-hot structure (a robot's position) keeps most beliefs tiny, where three-valued loses it
 DEFAULT_BELIEF_LIMIT = 128
 HIDDEN_CACHE = 4096
+PLAN_FORMULAS = 64  # plans whose SAT formula is kept (a search has one per foil)
 
 
 class AbstractChecker:
@@ -99,6 +117,7 @@ class AbstractChecker:
         self.belief_limit = belief_limit  # 0: straight to SAT
         # bounded: searches visit millions of models; a projection is a few ANDs to redo
         self._hidden: OrderedDict[int, tuple[int, int]] = OrderedDict()
+        self._plans: OrderedDict[int, _PlanMemo] = OrderedDict()
 
     def hidden_atoms(self, lam: int) -> int:
         version = self.compiled.version
@@ -177,6 +196,7 @@ class AbstractChecker:
     def _noop_sliced(self, actions: Sequence[GroundAction], lam: int) -> ModelCheck:
         """§2 under ``noop`` on the cone: three-valued, two witnesses, then SAT."""
         c = self.compiled
+        memo = self._memo(actions, lam) if isinstance(actions, tuple) else None
         visible = ~self.hidden_atoms(lam)
         steps, after, need = self.cone(actions, lam)
         init, gp, gn = c.init & visible & need, c.goal_pos & visible, c.goal_neg & visible
@@ -191,7 +211,9 @@ class AbstractChecker:
                 true &= ~(delete & ~add)
                 false &= ~add
         if gp & false or gn & true:  # the full pass words the reason (same goal literals)
-            return self._noop(*self.view(actions, lam))
+            return ModelCheck(
+                Verdict.INVALID, "three-valued", lambda: self._noop_failure(actions, lam)
+            )
         if gp & true == gp and gn & false == gn:
             return ModelCheck(Verdict.VALID, "three-valued")
         if _reaches(steps, init, gp, gn, True) or _reaches(steps, init, gp, gn, False):
@@ -201,12 +223,28 @@ class AbstractChecker:
             verdict = Verdict.VALID if found else Verdict.INVALID
             why = "" if found else "no resolution of the uncertain steps reaches the goal"
             return ModelCheck(verdict, "belief", why)
-        return self._sat(steps, init, gp, gn)
-
-    def _sat(self, steps: Sequence[EncodedStep], init: int, gp: int, gn: int) -> ModelCheck:
+        if memo is not None:
+            return self._answer(memo.formula_for(c, lam).valid(lam, self.conflict_budget))
         from helm_cli.semantics.sat import encode_and_solve  # most checks never get here
 
-        answer = encode_and_solve(steps, init, gp, gn, self.conflict_budget)
+        return self._answer(encode_and_solve(steps, init, gp, gn, self.conflict_budget))
+
+    def _memo(self, actions: tuple[GroundAction, ...], lam: int) -> _PlanMemo:
+        """What the checker keeps about an immutable plan: the widest model it was asked about
+        (so its SAT formula is built once, for every model the caller will ask about), and
+        that formula."""
+        key = id(actions)
+        memo = self._plans.get(key)
+        if memo is None or memo.actions is not actions:  # new, or an id reused
+            memo = self._plans[key] = _PlanMemo(actions)
+            if len(self._plans) > PLAN_FORMULAS:
+                self._plans.popitem(last=False)[1].close()
+        else:
+            self._plans.move_to_end(key)
+        memo.widest |= lam
+        return memo
+
+    def _answer(self, answer: bool | None) -> ModelCheck:
         if answer is None:
             return ModelCheck(
                 Verdict.UNDECIDED,
@@ -258,25 +296,31 @@ class AbstractChecker:
         goals = self.compiled.texts(missing) + [f"(not {t})" for t in self.compiled.texts(present)]
         return f"goal {', '.join(goals)} cannot be reached"
 
-    # noop: three-valued, witness, SAT -----------------------------------------
+    # noop: three-valued wording -------------------------------------------------
     def three_valued(
-        self, steps: Sequence[ProjectedStep], init: int
+        self, actions: Sequence[GroundAction], lam: int
     ) -> tuple[int, int, list[ForcedNoop]]:
-        """Certainly-true and certainly-false masks at the end, and the forced no-op steps."""
-        universe = (1 << len(self.compiled.atoms)) - 1
-        true, false = init, universe & ~init
+        """Certainly-true and certainly-false masks at the end (over the whole plan, not the
+        cone: the words name every step that cannot apply), and the forced no-op steps."""
+        c = self.compiled
+        visible = ~self.hidden_atoms(lam)
+        universe = (1 << len(c.atoms)) - 1
+        true = c.init & visible
+        false = universe & ~true
         forced_noops: list[ForcedNoop] = []
-        for index, s in enumerate(steps, start=1):
-            if not s.action.equalities_hold or s.pre_pos & false or s.pre_neg & true:
-                forced_noops.append(ForcedNoop(index, s, s.pre_pos & false, s.pre_neg & true))
+        for index, a in enumerate(actions, start=1):
+            pre_pos, pre_neg = a.pre_pos & visible, a.pre_neg & visible
+            if not a.equalities_hold or pre_pos & false or pre_neg & true:
+                forced_noops.append(ForcedNoop(index, a, pre_pos & false, pre_neg & true))
                 continue
-            certain = s.pre_pos & true == s.pre_pos and s.pre_neg & false == s.pre_neg
-            if certain and not s.uncertain:
-                true = (true & ~s.delete) | s.add
-                false = (false & ~s.add) | (s.delete & ~s.add)
+            add, delete = a.add & visible, a.delete & visible
+            certain = pre_pos & true == pre_pos and pre_neg & false == pre_neg
+            if certain and not (a.pre_predicates & lam or a.schema.nondeterministic):
+                true = (true & ~delete) | add
+                false = (false & ~add) | (delete & ~add)
             else:  # join of "applied" and "not applied"
-                true &= ~(s.delete & ~s.add)
-                false &= ~s.add
+                true &= ~(delete & ~add)
+                false &= ~add
         return true, false, forced_noops
 
     def why_invalid(
@@ -291,15 +335,17 @@ class AbstractChecker:
             from helm_cli.semantics import adl
 
             return adl.why_invalid(self, actions, lam, revealed)
-        steps, init, gp, gn = self.view(actions, lam)
         c = self.compiled
+        visible = ~self.hidden_atoms(lam)
+        gp, gn = c.goal_pos & visible, c.goal_neg & visible
         revealed_atoms = c.atoms_of(revealed)
         if self.semantics is Semantics.STRICT:
+            steps, init, _, _ = self.view(actions, lam)
             state, failure = self._progress_strict(steps, init)
             if failure:
                 return [failure], []
             return [], c.texts(gp & ~state) + [f"(not {t})" for t in c.texts(gn & state)]
-        true, false, forced = self.three_valued(steps, init)
+        true, false, forced = self.three_valued(actions, lam)
         blocked = [
             self.describe_noop(f) for f in forced if (f.false_pos | f.true_neg) & revealed_atoms
         ]
@@ -309,45 +355,47 @@ class AbstractChecker:
     def describe_noop(self, forced: ForcedNoop) -> str:
         c = self.compiled
         why = c.texts(forced.false_pos) + [f"(not {t})" for t in c.texts(forced.true_neg)]
-        why += c.unmet_equalities(forced.projected.action)
-        step = f"step {forced.step} {forced.projected.action.text()}"
+        why += c.unmet_equalities(forced.action)
+        step = f"step {forced.step} {forced.action.text()}"
         return f"{step} cannot apply, {', '.join(why)} being false"
 
-    def _noop(self, steps: list[ProjectedStep], init: int, gp: int, gn: int) -> ModelCheck:
-        true, false, forced = self.three_valued(steps, init)
-        failure = self._goal_failure(true, false, gp, gn)
-        if failure:
-            if forced:
-                shown = "; ".join(self.describe_noop(f) for f in forced[:3])
-                more = f" (+{len(forced) - 3} more)" if len(forced) > 3 else ""
-                failure = f"{failure}: {shown}{more}"
-            return ModelCheck(Verdict.INVALID, "three-valued", failure)
-        if gp & true == gp and gn & false == gn:
-            return ModelCheck(Verdict.VALID, "three-valued")
-        if self._witness(steps, init, gp, gn):
-            return ModelCheck(Verdict.VALID, "witness")
-        return self._sat(
-            [
-                (s.action.equalities_hold, s.pre_pos, s.pre_neg, s.add, s.delete, s.uncertain)
-                for s in steps
-            ],
-            init,
-            gp,
-            gn,
-        )
+    def _noop_failure(self, actions: Sequence[GroundAction], lam: int) -> str:
+        """The words for a plan the sliced three-valued pass proved invalid: the goal literals
+        certainly missed and the first steps that certainly cannot apply."""
+        c = self.compiled
+        visible = ~self.hidden_atoms(lam)
+        true, false, forced = self.three_valued(actions, lam)
+        failure = self._goal_failure(true, false, c.goal_pos & visible, c.goal_neg & visible)
+        if failure and forced:
+            shown = "; ".join(self.describe_noop(f) for f in forced[:3])
+            more = f" (+{len(forced) - 3} more)" if len(forced) > 3 else ""
+            failure = f"{failure}: {shown}{more}"
+        return failure
 
-    @staticmethod
-    def _witness(steps: Sequence[ProjectedStep], init: int, gp: int, gn: int) -> bool:
-        """Apply every step that can apply: the execution users most often have in mind."""
-        state = init
-        for s in steps:
-            if (
-                s.action.equalities_hold
-                and state & s.pre_pos == s.pre_pos
-                and not state & s.pre_neg
-            ):
-                state = (state & ~s.delete) | s.add
-        return state & gp == gp and not state & gn
+
+class _PlanMemo:
+    __slots__ = ("actions", "formula", "widest")
+
+    def __init__(self, actions: tuple[GroundAction, ...]) -> None:
+        self.actions = actions
+        self.widest = 0
+        self.formula: PlanFormula | None = None
+
+    def formula_for(self, compiled: CompiledTask, lam: int) -> PlanFormula:
+        """The plan's incremental formula, rebuilt only if ``Λ`` hides more than it covers."""
+        from helm_cli.semantics.incremental import PlanFormula, reads
+
+        formula = self.formula
+        if formula is None or lam & formula.reads & ~formula.scope:
+            read = reads(compiled, self.actions) if formula is None else formula.reads
+            self.close()
+            formula = self.formula = PlanFormula(compiled, self.actions, self.widest, read)
+        return formula
+
+    def close(self) -> None:
+        if self.formula is not None:
+            self.formula.close()
+            self.formula = None
 
 
 def _reaches(steps: Sequence[EncodedStep], init: int, gp: int, gn: int, fire: bool) -> bool:

@@ -18,7 +18,7 @@ TRUE, FALSE = 1, -1
 EncodedStep = tuple[bool, int, int, int, int, bool]
 
 
-class _Encoder:
+class Encoder:
     """Atom values as literals. Constants live in two bitmasks and are updated with integer
     operations (most steps of a long plan touch only constants, or set atoms to constants);
     only atoms whose value depends on a choice get a literal in ``values``."""
@@ -67,6 +67,11 @@ class _Encoder:
             fired = self.new()
             if applicable != TRUE:
                 self.clauses.append([-fired, applicable])
+        self.effects(fired, add, delete)
+
+    def effects(self, fired: int, add: int, delete: int) -> None:
+        """The atoms a step writes, when it fires exactly when literal ``fired`` is true."""
+        variable, true, values = self.variable, self.true, self.values
         delete &= ~add
         if fired == TRUE:  # deterministic: constants, in bulk
             self.true = (true & ~delete) | add
@@ -100,7 +105,7 @@ def encode_and_solve(
     """True: some execution reaches the goal; False: none does; None: budget exhausted."""
     from pysat.solvers import Solver
 
-    encoder = _Encoder(init)
+    encoder = Encoder(init)
     for step in steps:
         encoder.step(step)
     goal = [encoder.value(x) for x in bits(goal_pos)] + [-encoder.value(x) for x in bits(goal_neg)]

@@ -1,0 +1,126 @@
+"""The incremental SAT formula (semantics/incremental.py): one formula per plan, every model of
+its scope decided under assumptions, must agree with the one-shot encoding and with brute force
+in every node, whatever order the models are asked in (clauses learnt for one model are reused
+for the next), and when the checker has to widen a formula's scope part-way."""
+
+from __future__ import annotations
+
+from collections import Counter
+
+from hypothesis import event, given, settings
+from hypothesis import strategies as st
+from strategies import RandomTask, random_tasks
+from test_abstract_semantics import (
+    all_nodes,
+    guarded_cases,
+    plan_text,
+    random_steps,
+    reference_valid,
+)
+
+from helm_cli.compiling.compiled import CompiledTask, compile_plan
+from helm_cli.loading.plans import parse_plan_text
+from helm_cli.loading.task import Task
+from helm_cli.semantics.abstract import PLAN_FORMULAS, AbstractChecker, Verdict
+from helm_cli.semantics.incremental import PlanFormula, reads
+from helm_cli.semantics.sat import encode_and_solve
+from helm_cli.semantics.validation import Semantics
+
+long_plans = st.lists(st.integers(0, 1000), min_size=1, max_size=14)
+
+
+@settings(max_examples=300, deadline=None)
+@given(random_tasks(max_predicates=4, max_actions=5), long_plans)
+def test_one_formula_equals_one_shot_and_brute_force_in_every_node(
+    rt: RandomTask, indices: list[int]
+) -> None:
+    compiled = rt.compiled()
+    actions = rt.plan(compiled, indices)
+    steps = random_steps(rt, indices)
+    everything = compiled.predicate_mask(compiled.predicates)
+    formula = PlanFormula(compiled, actions, everything, reads(compiled, actions))
+    one_shot = AbstractChecker(compiled, Semantics.NOOP)
+    try:
+        for hidden in all_nodes(compiled.predicates):
+            lam = compiled.predicate_mask(hidden)
+            expected = reference_valid(rt.task, steps, hidden, strict=False)
+            assert formula.valid(lam, 0) == expected, sorted(hidden)
+            view, init, gp, gn = one_shot.view(actions, lam)
+            encoded = [
+                (s.action.equalities_hold, s.pre_pos, s.pre_neg, s.add, s.delete, s.uncertain)
+                for s in view
+            ]
+            assert encode_and_solve(encoded, init, gp, gn, 0) == expected, sorted(hidden)
+            event("valid" if expected else "invalid")
+    finally:
+        formula.close()
+
+
+@settings(max_examples=300, deadline=None)
+@given(random_tasks(max_predicates=4, max_actions=5), long_plans, st.randoms())
+def test_checker_formulas_in_any_order_of_models(
+    rt: RandomTask, indices: list[int], rng: object
+) -> None:
+    """Belief limit 0: every check the cheap stages leave goes to the plan's one formula, asked
+    in a random order of models, so its scope sometimes has to grow and be rebuilt."""
+    compiled = rt.compiled()
+    actions = rt.plan(compiled, indices)
+    steps = random_steps(rt, indices)
+    nodes = list(all_nodes(compiled.predicates))
+    rng.shuffle(nodes)  # type: ignore[attr-defined]
+    checker = AbstractChecker(compiled, Semantics.NOOP, conflict_budget=0, belief_limit=0)
+    for hidden in nodes:
+        got = checker.check(actions, compiled.predicate_mask(hidden))
+        assert got.verdict is not Verdict.UNDECIDED
+        event(f"decided by {got.method}")
+        assert got.valid == reference_valid(rt.task, steps, hidden, strict=False), sorted(hidden)
+
+
+def test_guarded_plans_one_formula_in_any_order_of_models() -> None:
+    """Plans whose steps are uncertain once ``h`` (or a ``q``) is hidden, with adds and deletes
+    on shared atoms: here the cheap stages often cannot decide, and the formula must."""
+    methods: Counter[str] = Counter()
+
+    @settings(max_examples=300, deadline=None, database=None)
+    @given(guarded_cases(), st.randoms())
+    def run(case: tuple[Task, list[tuple[str, tuple[str, ...]]]], rng: object) -> None:
+        task, steps = case
+        compiled = CompiledTask(task)
+        actions = compile_plan(compiled, parse_plan_text(plan_text(steps), "guarded.plan"))
+        nodes = list(all_nodes(compiled.predicates))
+        rng.shuffle(nodes)  # type: ignore[attr-defined]
+        checker = AbstractChecker(compiled, Semantics.NOOP, conflict_budget=0, belief_limit=0)
+        everything = compiled.predicate_mask(compiled.predicates)
+        formula = PlanFormula(compiled, actions, everything, reads(compiled, actions))
+        try:
+            for hidden in nodes:
+                lam = compiled.predicate_mask(hidden)
+                expected = reference_valid(task, steps, hidden, strict=False)
+                got = checker.check(actions, lam)
+                methods[got.method] += 1
+                assert got.valid == expected, sorted(hidden)
+                assert formula.valid(lam, 0) == expected, sorted(hidden)
+        finally:
+            formula.close()
+
+    run()
+    assert methods["sat"] >= 50, methods  # the checker's formulas decided a fair share
+
+
+@settings(max_examples=40, deadline=None)
+@given(random_tasks(max_predicates=3, max_actions=4), st.lists(long_plans, min_size=2, max_size=4))
+def test_more_plans_than_the_checker_keeps(rt: RandomTask, many: list[list[int]]) -> None:
+    """Past ``PLAN_FORMULAS`` plans the oldest formulas are dropped; asking again rebuilds
+    them, and a plan never gets another plan's formula (they are kept by identity)."""
+    compiled = rt.compiled()
+    checker = AbstractChecker(compiled, Semantics.NOOP, conflict_budget=0, belief_limit=0)
+    top = compiled.predicate_mask(compiled.predicates)
+    cases = [(rt.plan(compiled, indices), random_steps(rt, indices)) for indices in many]
+    expected = [
+        reference_valid(rt.task, steps, frozenset(compiled.predicates), strict=False)
+        for _, steps in cases
+    ]
+    for _ in range(PLAN_FORMULAS // len(cases) + 2):
+        # fresh tuples each round: equal plans, new identities
+        for (actions, _), answer in zip(cases, expected, strict=True):
+            assert checker.check(tuple(actions), top).valid == answer
