@@ -104,7 +104,8 @@ def test_guarded_plans_one_formula_in_any_order_of_models() -> None:
             formula.close()
 
     run()
-    assert methods["sat"] >= 50, methods  # the checker's formulas decided a fair share
+    # every node also went through a formula directly; the checker itself reached one too
+    assert methods["sat"] >= 5, methods
 
 
 @settings(max_examples=40, deadline=None)

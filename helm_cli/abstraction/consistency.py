@@ -8,9 +8,10 @@ foil is valid; on the complete lattice that is ``{ℙ}`` by monotonicity.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
-from dataclasses import dataclass
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
 from enum import Enum
+from functools import cached_property
 
 from helm_cli.abstraction.lattice import Lattice
 from helm_cli.compiling.compiled import GroundAction
@@ -33,9 +34,20 @@ class FoilStatus(Enum):
 
 @dataclass(frozen=True)
 class FoilReport:
+    """What became of one foil; ``why`` may be a function, as in :class:`ModelCheck` (the words
+    for a foil's failure in the robot's model cost a pass over it, and a search never reads
+    them)."""
+
     foil: str
     status: FoilStatus
-    reason: str = ""
+    why: str | Callable[[], str] = field(default="", compare=False)
+
+    @cached_property
+    def reason(self) -> str:
+        return self.why if isinstance(self.why, str) else self.why()
+
+    def __reduce__(self) -> tuple[type[FoilReport], tuple[str, FoilStatus, str]]:
+        return (FoilReport, (self.foil, self.status, self.reason))
 
 
 @dataclass(frozen=True)
@@ -49,6 +61,10 @@ class AbstractionResult:
     @property
     def considered(self) -> tuple[str, ...]:
         return tuple(r.foil for r in self.foils if r.status is FoilStatus.CONSIDERED)
+
+
+def _words(check: ModelCheck) -> Callable[[], str]:
+    return lambda: check.reason
 
 
 def _concrete_report(foil: Foil, concrete: ModelCheck) -> FoilReport | None:
@@ -103,7 +119,7 @@ def minimal_abstraction_set(
             checks = {node: checker.check(foil.actions, node) for node in nodes}
             per_level[foil.name] = checks
             if any(c.verdict is Verdict.VALID for c in checks.values()):
-                report = FoilReport(foil.name, FoilStatus.CONSIDERED, concrete.reason)
+                report = FoilReport(foil.name, FoilStatus.CONSIDERED, _words(concrete))
                 kept.append(foil)
             elif any(c.verdict is Verdict.UNDECIDED for c in checks.values()):
                 first = next(c for c in checks.values() if c.verdict is Verdict.UNDECIDED)

@@ -96,7 +96,7 @@ class ForcedNoop:
 DEFAULT_CONFLICT_BUDGET = 100_000
 # reachable states on the cone (atoms that still matter) tracked before falling back to SAT:
 # one-hot structure (a robot's position) keeps most beliefs tiny, where three-valued loses it
-DEFAULT_BELIEF_LIMIT = 128
+DEFAULT_BELIEF_LIMIT = 32
 HIDDEN_CACHE = 4096
 PLAN_FORMULAS = 64  # plans whose SAT formula is kept (a search has one per foil)
 
@@ -218,7 +218,9 @@ class AbstractChecker:
             return ModelCheck(Verdict.VALID, "three-valued")
         if _reaches(steps, init, gp, gn, True) or _reaches(steps, init, gp, gn, False):
             return ModelCheck(Verdict.VALID, "witness")
-        found = _belief(steps, after, init, gp, gn, self.belief_limit)
+        # once the plan has a formula, a solve under assumptions is cheaper than beliefs
+        limit = self.belief_limit if memo is None or memo.formula is None else 0
+        found = _belief(steps, after, init, gp, gn, limit)
         if found is not None:
             verdict = Verdict.VALID if found else Verdict.INVALID
             why = "" if found else "no resolution of the uncertain steps reaches the goal"

@@ -23,10 +23,15 @@ from collections.abc import Sequence
 from typing import TYPE_CHECKING
 
 from helm_cli.compiling.compiled import CompiledTask, GroundAction, bits
-from helm_cli.semantics.sat import FALSE, TRUE, Encoder
+
+TRUE, FALSE = 1, -1  # variable 1 is asserted
 
 if TYPE_CHECKING:
     from pysat.solvers import Minisat22
+
+
+# a ground action's precondition atoms (+, -), selectors, add and delete atoms
+_Lists = tuple[list[int], list[int], list[int], list[int], list[int]]
 
 
 def reads(compiled: CompiledTask, actions: Sequence[GroundAction]) -> int:
@@ -40,7 +45,12 @@ def reads(compiled: CompiledTask, actions: Sequence[GroundAction]) -> int:
 
 class PlanFormula:
     """The plan's formula over the models whose hidden predicates (among those it reads) lie in
-    ``scope``; :meth:`valid` answers for one of them."""
+    ``scope``; :meth:`valid` answers for one of them.
+
+    Atom values are literals; an atom missing from ``values`` is still a constant, given by the
+    ``true`` mask, so the long deterministic stretches of a plan cost integer operations only.
+    Variable 1 is asserted: ``TRUE``/``FALSE`` are constants in clauses.
+    """
 
     def __init__(
         self, compiled: CompiledTask, actions: Sequence[GroundAction], scope: int, read: int
@@ -48,13 +58,10 @@ class PlanFormula:
         self.actions = actions  # held: the checker keys formulas on the plan's identity
         self.reads = read  # reads(compiled, actions)
         self.scope = scope & read
-        encoder = Encoder(0)
-        self.selector = {p: encoder.new() for p in bits(scope)}
-        guard: dict[int, int] = {}
-        for p, h in self.selector.items():
-            for x in bits(compiled.atoms_of(1 << p)):
-                guard[x] = h
-        guarded = compiled.atoms_of(scope)
+        self.selector = {p: i + 2 for i, p in enumerate(bits(self.scope))}
+        self._top = 1 + len(self.selector)
+        self._clauses: list[list[int]] | None = [[TRUE]]
+        self._values: dict[int, int] = {}
         need = compiled.goal_pos | compiled.goal_neg
         kept: list[tuple[GroundAction, int, int]] = []
         for a in reversed(actions):
@@ -62,28 +69,137 @@ class PlanFormula:
                 continue  # a no-op in every execution of every model
             add, delete = a.add & need, a.delete & need
             if add | delete:
-                kept.append((a, add, delete))
+                kept.append((a, add, delete & ~add))
                 need |= a.pre_pos | a.pre_neg
-        encoder.true = compiled.init & need
+        self._true = compiled.init & need
+        # the selector guarding each atom read (precondition or goal) of a scope predicate
+        index, atoms = compiled.predicate_index, compiled.atoms
+        guard = {
+            x: self.selector[index[atoms[x][0]]] for x in bits(compiled.atoms_of(scope) & need)
+        }
+        lists: dict[int, _Lists] = {}  # per ground action: its literals' and effects' atoms
         for a, add, delete in reversed(kept):
-            selectors = [self.selector[p] for p in bits(a.pre_predicates & scope)]
-            if not selectors and not a.schema.nondeterministic:
-                encoder.step((True, a.pre_pos, a.pre_neg, add, delete, False))
-            else:
-                _guarded_step(encoder, guard, guarded, a, add, delete, selectors)
+            listed = lists.get(id(a))
+            if listed is None:
+                selectors = [self.selector[p] for p in bits(a.pre_predicates & self.scope)]
+                listed = lists[id(a)] = (
+                    list(bits(a.pre_pos)),
+                    list(bits(a.pre_neg)),
+                    selectors,
+                    list(bits(a.add)),
+                    list(bits(a.delete & ~a.add)),
+                )
+            fired = self._fires(a, listed, guard)
+            if fired != FALSE:
+                self._effects(fired, listed, add, delete)
         self.unsatisfiable = False  # a goal literal no model of the scope can reach
-        for positive, mask in ((True, compiled.goal_pos), (False, compiled.goal_neg)):
+        values, true = self._values, self._true
+        for sign, mask in ((1, compiled.goal_pos), (-1, compiled.goal_neg)):
             for x in bits(mask):
-                value = encoder.value(x) if positive else -encoder.value(x)
-                clause = [lit for lit in (guard.get(x), value) if lit is not None and lit != FALSE]
-                if TRUE in clause:
+                v = values.get(x)
+                if v is not None:
+                    value = sign * v
+                else:
+                    value = TRUE if (true >> x & 1) == (sign > 0) else FALSE
+                if value == TRUE:
                     continue
-                if not clause:
+                hx = guard.get(x)
+                if value != FALSE:
+                    self._clauses.append([value] if hx is None else [hx, value])
+                elif hx is not None:
+                    self._clauses.append([hx])
+                else:
                     self.unsatisfiable = True
-                encoder.clauses.append(clause)
-        self.size = len(encoder.clauses)
-        self._clauses: list[list[int]] | None = encoder.clauses
+        self.size = len(self._clauses)
         self._solver: Minisat22 | None = None
+
+    def _fires(
+        self,
+        action: GroundAction,
+        listed: _Lists,
+        guard: dict[int, int],
+    ) -> int:
+        """The literal "the step fires", with its clauses; ``FALSE`` when it never can.
+
+        It may fire only when each literal holds or is hidden (``h ∨ l``), and must fire when
+        every literal holds unless a selector of its precondition is on (the step is then
+        uncertain) or its schema is non-deterministic.
+        """
+        values, true, clauses = self._values, self._true, self._clauses
+        assert clauses is not None
+        pre_pos, pre_neg, selectors, _, _ = listed
+        uncertain = bool(selectors) or action.schema.nondeterministic
+        needs: list[tuple[int, int | None]] = []  # (literal that must hold, its selector)
+        for atoms, sign in ((pre_pos, 1), (pre_neg, -1)):
+            for x in atoms:
+                v = values.get(x)
+                if v is None:
+                    if (true >> x & 1) == (sign > 0):
+                        continue  # constantly holds
+                    h = guard.get(x)
+                    if h is None:
+                        return FALSE  # constantly false, and no model hides it
+                    needs.append((FALSE, h))
+                else:
+                    needs.append((sign * v, guard.get(x)))
+        if not needs and not uncertain:
+            return TRUE
+        if not uncertain and len(needs) == 1:
+            return needs[0][0]  # certain, one literal: it fires exactly when that holds
+        self._top += 1
+        fired = self._top
+        forcing: list[int] | None = None if action.schema.nondeterministic else [fired]
+        if forcing is not None:
+            forcing += selectors
+        for value, h in needs:
+            if value == FALSE:
+                clauses.append([-fired, h])  # type: ignore[list-item]
+                forcing = None  # false unless hidden, and then the step may be skipped
+            else:
+                clauses.append([-fired, value] if h is None else [-fired, h, value])
+                if forcing is not None:
+                    forcing.append(-value)
+        if forcing is not None:
+            clauses.append(forcing)
+        return fired
+
+    def _effects(self, fired: int, listed: _Lists, add: int, delete: int) -> None:
+        """The atoms a step writes (those of ``add`` and ``delete``, cut to what is read later;
+        the add wins) when it fires exactly when ``fired`` holds."""
+        values, clauses = self._values, self._clauses
+        assert clauses is not None
+        adds, deletes = listed[3], listed[4]
+        if fired == TRUE:  # constants, in bulk
+            for x in adds + deletes:
+                if (add | delete) >> x & 1:
+                    values.pop(x, None)
+            self._true = (self._true & ~delete) | add
+            return
+        true = self._true
+        for x in adds:
+            if not add >> x & 1:
+                continue
+            old = values.get(x)
+            if old is None:
+                if not true >> x & 1:  # constantly true atoms stay true
+                    values[x] = fired
+                continue
+            self._top += 1
+            y = self._top
+            clauses += ([-y, fired, old], [-fired, y], [-old, y])
+            values[x] = y
+        for x in deletes:
+            if not delete >> x & 1:
+                continue
+            old = values.get(x)
+            if old is None:
+                if true >> x & 1:  # constantly false atoms stay false
+                    values[x] = -fired
+                continue
+            self._top += 1
+            y = self._top
+            clauses += ([-y, old], [-y, -fired], [-old, fired, y])
+            values[x] = y
 
     def valid(self, hidden: int, conflict_budget: int) -> bool | None:
         """Whether some resolution of the uncertain steps reaches the goal in ``M_hidden``
@@ -109,41 +225,3 @@ class PlanFormula:
         if self._solver is not None:
             self._solver.delete()
             self._solver = None
-
-
-def _guarded_step(
-    encoder: Encoder,
-    guard: dict[int, int],
-    guarded: int,
-    action: GroundAction,
-    add: int,
-    delete: int,
-    selectors: list[int],
-) -> None:
-    """A step that is uncertain in some model of the scope: it may fire only when its
-    literals hold or are hidden, and must fire when they hold unless a selector of its
-    precondition is on (or its schema is non-deterministic)."""
-    variable, true, values = encoder.variable, encoder.true, encoder.values
-    constant_true = true & ~variable
-    constant_false = ~(variable | true)
-    pre_pos, pre_neg = action.pre_pos, action.pre_neg
-    if (pre_pos & constant_false | pre_neg & constant_true) & ~guarded:
-        return  # a literal no model hides is certainly false: the step never applies
-    fired = encoder.new()
-    forcing: list[int] | None = None if action.schema.nondeterministic else [fired, *selectors]
-    clauses = encoder.clauses
-    for mask, sign in ((pre_pos & ~constant_true, 1), (pre_neg & ~constant_false, -1)):
-        for x in bits(mask):
-            value = sign * values[x] if variable >> x & 1 else FALSE
-            h = guard.get(x)
-            clause = [-fired] if h is None else [-fired, h]
-            if value != FALSE:
-                clause.append(value)
-                if forcing is not None:
-                    forcing.append(-value)
-            else:
-                forcing = None  # false unless hidden; when hidden, the step may be skipped
-            clauses.append(clause)
-    if forcing is not None:
-        clauses.append(forcing)
-    encoder.effects(fired, add, delete)
