@@ -9,6 +9,7 @@ depend on ``--jobs``.
 
 from __future__ import annotations
 
+import gc
 import hashlib
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
@@ -126,6 +127,7 @@ def run_problem(job: ProblemJob) -> tuple[RunRecord, ...]:
         foils_seconds=planning + generating,
     )
     records: list[RunRecord] = []
+    _settle_heap()
     for size in config.foil_sizes:
         for method, heuristic in config.methods:
             if plan.path is None or len(batch.foils) < size:
@@ -141,7 +143,17 @@ def run_problem(job: ProblemJob) -> tuple[RunRecord, ...]:
                     shared, compiled, semantics, batch.foils[:size], method, heuristic, config
                 )
             )
+    gc.unfreeze()
     return tuple(records)
+
+
+def _settle_heap() -> None:
+    """Collect the garbage of loading and planning (parse trees are full of cycles) before the
+    timed runs, and keep what survives out of the collector's view until the problem is done: a
+    full collection of that heap takes 150-400 ms here, and would otherwise land inside whichever
+    run happened to be timed (``timeit`` turns the collector off for the same reason)."""
+    gc.collect()
+    gc.freeze()
 
 
 def _warm_up() -> None:
