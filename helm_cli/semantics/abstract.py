@@ -37,7 +37,7 @@ from helm_cli.semantics.sat import EncodedStep
 from helm_cli.semantics.validation import Semantics
 
 if TYPE_CHECKING:
-    from helm_cli.semantics.incremental import PlanFormula
+    from helm_cli.semantics.incremental import AtomLists, PlanFormula
 
 
 class Verdict(Enum):
@@ -118,6 +118,7 @@ class AbstractChecker:
         # bounded: searches visit millions of models; a projection is a few ANDs to redo
         self._hidden: OrderedDict[int, tuple[int, int]] = OrderedDict()
         self._plans: OrderedDict[int, _PlanMemo] = OrderedDict()
+        self._lists: dict[int, AtomLists] = {}  # per ground action, for the plan formulas
 
     def hidden_atoms(self, lam: int) -> int:
         version = self.compiled.version
@@ -197,6 +198,11 @@ class AbstractChecker:
         """§2 under ``noop`` on the cone: three-valued, two witnesses, then SAT."""
         c = self.compiled
         memo = self._memo(actions, lam) if isinstance(actions, tuple) else None
+        formula = memo.formula if memo is not None else None
+        if formula is not None and formula.covers(lam):
+            # the plan already has a formula: one solve under assumptions costs less than the
+            # cheap stages (the cone alone is a pass over the plan); words on demand
+            return self._answer(formula.valid(lam, self.conflict_budget), actions, lam)
         visible = ~self.hidden_atoms(lam)
         steps, after, need = self.cone(actions, lam)
         init, gp, gn = c.init & visible & need, c.goal_pos & visible, c.goal_neg & visible
@@ -218,15 +224,14 @@ class AbstractChecker:
             return ModelCheck(Verdict.VALID, "three-valued")
         if _reaches(steps, init, gp, gn, True) or _reaches(steps, init, gp, gn, False):
             return ModelCheck(Verdict.VALID, "witness")
-        # once the plan has a formula, a solve under assumptions is cheaper than beliefs
-        limit = self.belief_limit if memo is None or memo.formula is None else 0
-        found = _belief(steps, after, init, gp, gn, limit)
+        found = _belief(steps, after, init, gp, gn, self.belief_limit)
         if found is not None:
             verdict = Verdict.VALID if found else Verdict.INVALID
             why = "" if found else "no resolution of the uncertain steps reaches the goal"
             return ModelCheck(verdict, "belief", why)
         if memo is not None:
-            return self._answer(memo.formula_for(c, lam).valid(lam, self.conflict_budget))
+            formula = memo.formula_for(c, lam, self._lists)
+            return self._answer(formula.valid(lam, self.conflict_budget), actions, lam)
         from helm_cli.semantics.sat import encode_and_solve  # most checks never get here
 
         return self._answer(encode_and_solve(steps, init, gp, gn, self.conflict_budget))
@@ -246,7 +251,9 @@ class AbstractChecker:
         memo.widest |= lam
         return memo
 
-    def _answer(self, answer: bool | None) -> ModelCheck:
+    def _answer(
+        self, answer: bool | None, actions: Sequence[GroundAction] = (), lam: int = 0
+    ) -> ModelCheck:
         if answer is None:
             return ModelCheck(
                 Verdict.UNDECIDED,
@@ -255,9 +262,13 @@ class AbstractChecker:
             )
         if answer:
             return ModelCheck(Verdict.VALID, "sat")
-        return ModelCheck(
-            Verdict.INVALID, "sat", "no resolution of the uncertain steps reaches the goal"
-        )
+        return ModelCheck(Verdict.INVALID, "sat", lambda: self._sat_failure(actions, lam))
+
+    def _sat_failure(self, actions: Sequence[GroundAction], lam: int) -> str:
+        """The three-valued words where they exist (the goal literals certainly missed), else
+        what SAT proved."""
+        generic = "no resolution of the uncertain steps reaches the goal"
+        return (self._noop_failure(actions, lam) if actions else "") or generic
 
     # strict: deterministic -------------------------------------------------------
     def _progress_strict(self, steps: Sequence[ProjectedStep], init: int) -> tuple[int, str]:
@@ -383,15 +394,18 @@ class _PlanMemo:
         self.widest = 0
         self.formula: PlanFormula | None = None
 
-    def formula_for(self, compiled: CompiledTask, lam: int) -> PlanFormula:
+    def formula_for(
+        self, compiled: CompiledTask, lam: int, lists: dict[int, AtomLists]
+    ) -> PlanFormula:
         """The plan's incremental formula, rebuilt only if ``Λ`` hides more than it covers."""
         from helm_cli.semantics.incremental import PlanFormula, reads
 
         formula = self.formula
-        if formula is None or lam & formula.reads & ~formula.scope:
+        if formula is None or not formula.covers(lam):
             read = reads(compiled, self.actions) if formula is None else formula.reads
             self.close()
-            formula = self.formula = PlanFormula(compiled, self.actions, self.widest, read)
+            formula = PlanFormula(compiled, self.actions, self.widest, read, lists)
+            self.formula = formula
         return formula
 
     def close(self) -> None:

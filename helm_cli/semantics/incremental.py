@@ -30,8 +30,8 @@ if TYPE_CHECKING:
     from pysat.solvers import Minisat22
 
 
-# a ground action's precondition atoms (+, -), selectors, add and delete atoms
-_Lists = tuple[list[int], list[int], list[int], list[int], list[int]]
+# a ground action's precondition atoms (+, -), add and delete atoms (the add wins)
+AtomLists = tuple[list[int], list[int], list[int], list[int]]
 
 
 def reads(compiled: CompiledTask, actions: Sequence[GroundAction]) -> int:
@@ -53,8 +53,15 @@ class PlanFormula:
     """
 
     def __init__(
-        self, compiled: CompiledTask, actions: Sequence[GroundAction], scope: int, read: int
+        self,
+        compiled: CompiledTask,
+        actions: Sequence[GroundAction],
+        scope: int,
+        read: int,
+        lists: dict[int, AtomLists] | None = None,
     ) -> None:
+        """``lists``: per ground action (by identity; the compiled task keeps its actions), its
+        atoms as lists, shared by the formulas of one checker."""
         self.actions = actions  # held: the checker keys formulas on the plan's identity
         self.reads = read  # reads(compiled, actions)
         self.scope = scope & read
@@ -77,19 +84,23 @@ class PlanFormula:
         guard = {
             x: self.selector[index[atoms[x][0]]] for x in bits(compiled.atoms_of(scope) & need)
         }
-        lists: dict[int, _Lists] = {}  # per ground action: its literals' and effects' atoms
+        lists = {} if lists is None else lists
+        selectors: dict[int, list[int]] = {}
         for a, add, delete in reversed(kept):
             listed = lists.get(id(a))
             if listed is None:
-                selectors = [self.selector[p] for p in bits(a.pre_predicates & self.scope)]
                 listed = lists[id(a)] = (
                     list(bits(a.pre_pos)),
                     list(bits(a.pre_neg)),
-                    selectors,
                     list(bits(a.add)),
                     list(bits(a.delete & ~a.add)),
                 )
-            fired = self._fires(a, listed, guard)
+            chosen = selectors.get(a.pre_predicates)
+            if chosen is None:
+                chosen = selectors[a.pre_predicates] = [
+                    self.selector[p] for p in bits(a.pre_predicates & self.scope)
+                ]
+            fired = self._fires(a, listed, chosen, guard)
             if fired != FALSE:
                 self._effects(fired, listed, add, delete)
         self.unsatisfiable = False  # a goal literal no model of the scope can reach
@@ -116,7 +127,8 @@ class PlanFormula:
     def _fires(
         self,
         action: GroundAction,
-        listed: _Lists,
+        listed: AtomLists,
+        selectors: list[int],
         guard: dict[int, int],
     ) -> int:
         """The literal "the step fires", with its clauses; ``FALSE`` when it never can.
@@ -127,7 +139,7 @@ class PlanFormula:
         """
         values, true, clauses = self._values, self._true, self._clauses
         assert clauses is not None
-        pre_pos, pre_neg, selectors, _, _ = listed
+        pre_pos, pre_neg, _, _ = listed
         uncertain = bool(selectors) or action.schema.nondeterministic
         needs: list[tuple[int, int | None]] = []  # (literal that must hold, its selector)
         for atoms, sign in ((pre_pos, 1), (pre_neg, -1)):
@@ -163,43 +175,42 @@ class PlanFormula:
             clauses.append(forcing)
         return fired
 
-    def _effects(self, fired: int, listed: _Lists, add: int, delete: int) -> None:
+    def _effects(self, fired: int, listed: AtomLists, add: int, delete: int) -> None:
         """The atoms a step writes (those of ``add`` and ``delete``, cut to what is read later;
         the add wins) when it fires exactly when ``fired`` holds."""
         values, clauses = self._values, self._clauses
         assert clauses is not None
-        adds, deletes = listed[3], listed[4]
+        adds, deletes = listed[2], listed[3]
         if fired == TRUE:  # constants, in bulk
             for x in adds + deletes:
                 if (add | delete) >> x & 1:
                     values.pop(x, None)
             self._true = (self._true & ~delete) | add
             return
-        true = self._true
+        true, top, get = self._true, self._top, values.get
         for x in adds:
-            if not add >> x & 1:
-                continue
-            old = values.get(x)
-            if old is None:
-                if not true >> x & 1:  # constantly true atoms stay true
+            if add >> x & 1:
+                old = get(x)
+                if old is not None:
+                    top += 1
+                    clauses += ([-top, fired, old], [-fired, top], [-old, top])
+                    values[x] = top
+                elif not true >> x & 1:  # constantly false: true exactly when it fired
                     values[x] = fired
-                continue
-            self._top += 1
-            y = self._top
-            clauses += ([-y, fired, old], [-fired, y], [-old, y])
-            values[x] = y
         for x in deletes:
-            if not delete >> x & 1:
-                continue
-            old = values.get(x)
-            if old is None:
-                if true >> x & 1:  # constantly false atoms stay false
+            if delete >> x & 1:
+                old = get(x)
+                if old is not None:
+                    top += 1
+                    clauses += ([-top, old], [-top, -fired], [-old, fired, top])
+                    values[x] = top
+                elif true >> x & 1:  # constantly true: false exactly when it fired
                     values[x] = -fired
-                continue
-            self._top += 1
-            y = self._top
-            clauses += ([-y, old], [-y, -fired], [-old, fired, y])
-            values[x] = y
+        self._top = top
+
+    def covers(self, hidden: int) -> bool:
+        """Whether this formula answers for ``M_hidden`` (its scope covers what it hides)."""
+        return not hidden & self.reads & ~self.scope
 
     def valid(self, hidden: int, conflict_budget: int) -> bool | None:
         """Whether some resolution of the uncertain steps reaches the goal in ``M_hidden``
