@@ -5,6 +5,7 @@ for the next), and when the checker has to widen a formula's scope part-way."""
 
 from __future__ import annotations
 
+import pickle
 from collections import Counter
 
 from hypothesis import event, given, settings
@@ -18,10 +19,11 @@ from test_abstract_semantics import (
     reference_valid,
 )
 
+from helm_cli.abstraction.consistency import FoilReport, FoilStatus
 from helm_cli.compiling.compiled import CompiledTask, compile_plan
 from helm_cli.loading.plans import parse_plan_text
 from helm_cli.loading.task import Task
-from helm_cli.semantics.abstract import PLAN_FORMULAS, AbstractChecker, Verdict
+from helm_cli.semantics.abstract import PLAN_FORMULAS, AbstractChecker, ModelCheck, Verdict
 from helm_cli.semantics.incremental import PlanFormula, reads
 from helm_cli.semantics.sat import encode_and_solve
 from helm_cli.semantics.validation import Semantics
@@ -47,7 +49,7 @@ def test_one_formula_equals_one_shot_and_brute_force_in_every_node(
             assert formula.valid(lam, 0) == expected, sorted(hidden)
             view, init, gp, gn = one_shot.view(actions, lam)
             encoded = [
-                (s.action.equalities_hold, s.pre_pos, s.pre_neg, s.add, s.delete, s.uncertain)
+                (s.action.possible, s.pre_pos, s.pre_neg, s.add, s.delete, s.uncertain)
                 for s in view
             ]
             assert encode_and_solve(encoded, init, gp, gn, 0) == expected, sorted(hidden)
@@ -99,6 +101,8 @@ def test_guarded_plans_one_formula_in_any_order_of_models() -> None:
                 got = checker.check(actions, lam)
                 methods[got.method] += 1
                 assert got.valid == expected, sorted(hidden)
+                if not expected:  # worded on demand, by the three-valued pass where it can
+                    assert got.reason, (sorted(hidden), got.method)
                 assert formula.valid(lam, 0) == expected, sorted(hidden)
         finally:
             formula.close()
@@ -125,3 +129,22 @@ def test_more_plans_than_the_checker_keeps(rt: RandomTask, many: list[list[int]]
         # fresh tuples each round: equal plans, new identities
         for (actions, _), answer in zip(cases, expected, strict=True):
             assert checker.check(tuple(actions), top).valid == answer
+
+
+def test_lazy_words_survive_pickling() -> None:
+    """Checks and foil reports word failures on demand; sent to a worker process or the task
+    cache they carry their words, not the function that makes them."""
+    calls: list[int] = []
+
+    def words() -> str:
+        calls.append(1)
+        return "goal (g) cannot be reached"
+
+    check = ModelCheck(Verdict.INVALID, "three-valued", words)
+    assert not calls  # nothing worded yet
+    again = pickle.loads(pickle.dumps(check))
+    assert (again.verdict, again.method, again.reason) == (check.verdict, "three-valued", words())
+    report = FoilReport("f.plan", FoilStatus.CONSIDERED, lambda: check.reason)
+    assert pickle.loads(pickle.dumps(report)).reason == "goal (g) cannot be reached"
+    assert len(calls) == 2  # once for the pickle, once for the comparison; then cached
+    assert check.reason == words() and len(calls) == 3

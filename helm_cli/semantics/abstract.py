@@ -181,7 +181,7 @@ class AbstractChecker:
         kept: list[EncodedStep] = []
         after: list[int] = []
         for a in reversed(actions):
-            if not a.equalities_hold:
+            if not a.possible:
                 continue  # certainly never applies: a no-op in every execution
             add, delete = a.add & need, a.delete & need
             if add | delete:
@@ -276,15 +276,11 @@ class AbstractChecker:
         c = self.compiled
         state = init
         for index, s in enumerate(steps, start=1):
-            if not (
-                s.action.equalities_hold
-                and state & s.pre_pos == s.pre_pos
-                and not state & s.pre_neg
-            ):
+            if not (s.action.possible and state & s.pre_pos == s.pre_pos and not state & s.pre_neg):
                 unmet = (
                     c.texts(s.pre_pos & ~state)
                     + [f"(not {t})" for t in c.texts(s.pre_neg & state)]
-                    + c.unmet_equalities(s.action)
+                    + c.impossible_parts(s.action)
                 )
                 return (
                     state,
@@ -323,7 +319,7 @@ class AbstractChecker:
         forced_noops: list[ForcedNoop] = []
         for index, a in enumerate(actions, start=1):
             pre_pos, pre_neg = a.pre_pos & visible, a.pre_neg & visible
-            if not a.equalities_hold or pre_pos & false or pre_neg & true:
+            if not a.possible or pre_pos & false or pre_neg & true:
                 forced_noops.append(ForcedNoop(index, a, pre_pos & false, pre_neg & true))
                 continue
             add, delete = a.add & visible, a.delete & visible
@@ -368,7 +364,7 @@ class AbstractChecker:
     def describe_noop(self, forced: ForcedNoop) -> str:
         c = self.compiled
         why = c.texts(forced.false_pos) + [f"(not {t})" for t in c.texts(forced.true_neg)]
-        why += c.unmet_equalities(forced.action)
+        why += c.impossible_parts(forced.action)
         step = f"step {forced.step} {forced.action.text()}"
         return f"{step} cannot apply, {', '.join(why)} being false"
 

@@ -72,7 +72,7 @@ class PlanFormula:
         need = compiled.goal_pos | compiled.goal_neg
         kept: list[tuple[GroundAction, int, int]] = []
         for a in reversed(actions):
-            if not a.equalities_hold:
+            if not a.possible:
                 continue  # a no-op in every execution of every model
             add, delete = a.add & need, a.delete & need
             if add | delete:

@@ -51,8 +51,8 @@ class Encoder:
         return p
 
     def step(self, step: EncodedStep) -> None:
-        equalities_hold, pre_pos, pre_neg, add, delete, uncertain = step
-        if not equalities_hold:
+        possible, pre_pos, pre_neg, add, delete, uncertain = step
+        if not possible:
             return
         variable, true, values = self.variable, self.true, self.values
         constant_false = ~(variable | true)
