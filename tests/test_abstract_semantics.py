@@ -66,14 +66,14 @@ Step = tuple[str, tuple[str, ...]]
 class RefAction:
     """A ground action seen from ``M_Λ``: visible literals only, and whether it is uncertain."""
 
-    possible: bool
+    equalities_hold: bool
     pre: frozenset[tuple[GroundAtom, bool]]
     add: frozenset[GroundAtom]
     delete: frozenset[GroundAtom]
     uncertain: bool
 
     def holds(self, state: frozenset[GroundAtom]) -> bool:
-        return self.possible and all((atom in state) == pos for atom, pos in self.pre)
+        return self.equalities_hold and all((atom in state) == pos for atom, pos in self.pre)
 
     def apply(self, state: frozenset[GroundAtom]) -> frozenset[GroundAtom]:
         return (state - self.delete) | self.add  # adds win
@@ -87,14 +87,11 @@ def ref_action(task: Task, step: Step, hidden: frozenset[str]) -> RefAction:
     def ground(predicate: str, terms: tuple[str, ...]) -> GroundAtom:
         return (predicate, *(binding.get(t, t) for t in terms))
 
-    literals = {(ground(lit.atom.predicate, lit.atom.args), lit.positive) for lit in schema.pre}
     return RefAction(
-        # an atom required both ways can never hold, hidden or not (SEMANTICS.md §7)
-        possible=all(
+        equalities_hold=all(
             (binding.get(e.left, e.left) == binding.get(e.right, e.right)) == e.positive
             for e in schema.equalities
-        )
-        and not any((atom, not positive) in literals for atom, positive in literals),
+        ),
         pre=frozenset(
             (ground(lit.atom.predicate, lit.atom.args), lit.positive)
             for lit in schema.pre
@@ -630,9 +627,10 @@ def test_section5_counterexample_lattice_command(
     assert [sorted(m["unknown"]) for m in doc["minimal_abstraction_set"]] == [["p1", "p2"]]
 
 
-def test_an_atom_required_both_ways_never_applies() -> None:
-    """``(and (q0) (not (q0)))``: no state satisfies it, and hiding ``q0`` does not change that
-    (SEMANTICS.md §7: within one formula an atom is one atom), under both semantics."""
+def test_literals_requiring_an_atom_both_ways_are_projected_out() -> None:
+    """``(and (q0) (not (q0)))`` never holds, but once ``q0`` is hidden both literals vanish
+    (§2's projection, which is also what the abstract PDDL writer writes): the step is
+    uncertain under ``noop`` and applies under ``strict``."""
     task = guarded_task(
         {"a": ([lit("q0"), lit("q0", False)], [atom("q1")], [])}, set(), [("q1", True)]
     )
@@ -640,8 +638,10 @@ def test_an_atom_required_both_ways_never_applies() -> None:
     actions = compile_plan(compiled, parse_plan_text("(a)\n", "both.plan"))
     for semantics in Semantics:
         checker = AbstractChecker(compiled, semantics)
-        for hidden in ((), ("q0",), ("q0", "h")):
-            got = checker.check(actions, compiled.predicate_mask(hidden))
-            assert got.verdict is Verdict.INVALID, (semantics, hidden, got)
-            if hidden:  # the visible literals say nothing: the words name the contradiction
-                assert "(q0) together with (not (q0))" in got.reason, (semantics, got.reason)
+        assert not checker.check(actions, 0).valid, semantics  # never applies concretely
+        got = checker.check(actions, compiled.predicate_mask(["q0"]))
+        assert got.valid, (semantics, got)
+        expected = reference_valid(
+            task, [("a", ())], frozenset({"q0"}), semantics is Semantics.STRICT
+        )
+        assert expected, semantics

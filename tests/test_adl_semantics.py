@@ -17,7 +17,7 @@ from __future__ import annotations
 import itertools
 from collections.abc import Iterator, Sequence
 
-from hypothesis import event, given, settings
+from hypothesis import assume, event, given, settings
 from strategies import RandomTask, plans, random_adl_tasks
 
 from helm_cli.compiling.compiled import CompiledTask, compile_plan
@@ -209,6 +209,11 @@ def test_adl_checker_and_beliefs_equal_brute_force_in_every_node(
     compiled = rt.compiled()
     actions = rt.plan(compiled, indices)
     steps = random_steps(rt, indices)
+    # the one place where §2 and §7 read differently: a step whose literals require an atom both
+    # ways (`(not (p ?v))` and `(p o0)` at ?v = o0). §2 projects the literals out, as the
+    # abstract PDDL writer does, so the step may apply once p is hidden; this reference reads
+    # the conjunction as one formula (never true). test_abstract_semantics pins down §2's reading.
+    assume(not any(a.pre_pos & a.pre_neg for a in actions))
     for semantics in Semantics:
         strict = semantics is Semantics.STRICT
         checker = AbstractChecker(compiled, semantics)

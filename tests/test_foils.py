@@ -107,7 +107,7 @@ def abstract_valid(task: Task, steps: Sequence[Step], hidden: frozenset[str], st
         equalities = all(
             (binding.get(e.left, e.left) == binding.get(e.right, e.right)) == e.positive
             for e in schema.equalities
-        ) and not any((a, not positive) in pre for a, positive in pre)  # SEMANTICS.md §7
+        )
         projected.append(
             (
                 equalities,

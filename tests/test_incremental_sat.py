@@ -1,5 +1,5 @@
 """The incremental SAT formula (semantics/incremental.py): one formula per plan, every model of
-its scope decided under assumptions, must agree with the one-shot encoding and with brute force
+its scope decided under assumptions, must agree with the checker's stages and with brute force
 in every node, whatever order the models are asked in (clauses learnt for one model are reused
 for the next), and when the checker has to widen a formula's scope part-way."""
 
@@ -25,7 +25,6 @@ from helm_cli.loading.plans import parse_plan_text
 from helm_cli.loading.task import Task
 from helm_cli.semantics.abstract import PLAN_FORMULAS, AbstractChecker, ModelCheck, Verdict
 from helm_cli.semantics.incremental import PlanFormula, reads
-from helm_cli.semantics.sat import encode_and_solve
 from helm_cli.semantics.validation import Semantics
 
 long_plans = st.lists(st.integers(0, 1000), min_size=1, max_size=14)
@@ -33,7 +32,7 @@ long_plans = st.lists(st.integers(0, 1000), min_size=1, max_size=14)
 
 @settings(max_examples=300, deadline=None)
 @given(random_tasks(max_predicates=4, max_actions=5), long_plans)
-def test_one_formula_equals_one_shot_and_brute_force_in_every_node(
+def test_one_formula_equals_the_checker_and_brute_force_in_every_node(
     rt: RandomTask, indices: list[int]
 ) -> None:
     compiled = rt.compiled()
@@ -47,12 +46,8 @@ def test_one_formula_equals_one_shot_and_brute_force_in_every_node(
             lam = compiled.predicate_mask(hidden)
             expected = reference_valid(rt.task, steps, hidden, strict=False)
             assert formula.valid(lam, 0) == expected, sorted(hidden)
-            view, init, gp, gn = one_shot.view(actions, lam)
-            encoded = [
-                (s.action.possible, s.pre_pos, s.pre_neg, s.add, s.delete, s.uncertain)
-                for s in view
-            ]
-            assert encode_and_solve(encoded, init, gp, gn, 0) == expected, sorted(hidden)
+            # the checker's own answer, through its stages, on a list (its own formula)
+            assert one_shot.check(list(actions), lam).valid == expected, sorted(hidden)
             event("valid" if expected else "invalid")
     finally:
         formula.close()

@@ -76,7 +76,7 @@ class RefStep:
 
     text: str
     pre: tuple[Literal, ...]
-    possible: bool
+    equalities_hold: bool
     add: frozenset[GroundAtom]
     delete: frozenset[GroundAtom]
 
@@ -88,16 +88,13 @@ def ref_ground(task: Task, name: str, args: Sequence[str]) -> RefStep:
     def sub(predicate: str, terms: Iterable[str]) -> GroundAtom:
         return (predicate, *(binding.get(t, t) for t in terms))
 
-    pre = tuple((sub(x.atom.predicate, x.atom.args), x.positive) for x in schema.pre)
     return RefStep(
         text=f"({' '.join((name, *args))})",
-        pre=pre,
-        # never applicable: a failing equality, or an atom required both ways (SEMANTICS.md §7)
-        possible=all(
+        pre=tuple((sub(x.atom.predicate, x.atom.args), x.positive) for x in schema.pre),
+        equalities_hold=all(
             (binding.get(e.left, e.left) == binding.get(e.right, e.right)) == e.positive
             for e in schema.equalities
-        )
-        and not any((atom, not positive) in pre for atom, positive in pre),
+        ),
         add=frozenset(sub(a.predicate, a.args) for a in schema.add),
         delete=frozenset(sub(a.predicate, a.args) for a in schema.delete),
     )
@@ -119,7 +116,7 @@ def ref_valid(task: Task, steps: Sequence[RefStep], hidden: Names, strict: bool)
         add, delete = visible(step.add), visible(step.delete)
         after: set[frozenset[GroundAtom]] = set()
         for state in belief:
-            if not (step.possible and holds(state, pre)):
+            if not (step.equalities_hold and holds(state, pre)):
                 if not strict:
                     after.add(state)  # noop: the state stays; strict: this execution fails
                 continue

@@ -87,7 +87,7 @@ def test_validate_imports_neither_rich_nor_search(tmp_path: Path) -> None:
         assert code == 1
         assert out.startswith(f"{PLAN}: valid under noop semantics")
         others = tuple(m for m in COMMAND_MODULES if m != "helm_cli.cli.validate")
-        assert loaded(modules, HEAVY + others + ("helm_cli.semantics.sat",)) == []
+        assert loaded(modules, HEAVY + others + ("helm_cli.semantics.incremental",)) == []
     assert {"pddl", "lark"} <= first[2]
     assert loaded(second[2], ("pddl", "lark")) == []  # a cached task needs no parser
     assert first[1] == second[1]

@@ -90,7 +90,7 @@ def foreign_foil_warning(checker: AbstractChecker, foil: Foil) -> str:
     impossible = [
         (index, a)
         for index, a in enumerate(foil.actions, start=1)
-        if not a.possible or a.pre_pos & static & ~init or a.pre_neg & static & init
+        if not a.equalities_hold or a.pre_pos & static & ~init or a.pre_neg & static & init
     ]
     if len(foil.actions) < 2 or 2 * len(impossible) <= len(foil.actions):
         return ""

@@ -39,7 +39,7 @@ class GroundAction:
     add: int
     delete: int
     keep: int
-    possible: bool  # False: never applies (a failing equality, an atom required both ways)
+    equalities_hold: bool
     cost: float
     pre_predicates: int  # bitmask over predicates occurring in the precondition
     # ADL only (SEMANTICS.md §7): the ground non-literal part of the precondition, and the
@@ -54,7 +54,7 @@ class GroundAction:
     @property
     def precondition(self) -> Node:
         """The whole ground precondition as one formula (equalities folded in)."""
-        if not self.possible:
+        if not self.equalities_hold:
             return FALSE
         return conjoin(self.pre_pos, self.pre_neg, [self.condition] if self.condition else [])
 
@@ -77,7 +77,7 @@ class GroundAction:
 
     def applicable(self, state: int) -> bool:
         return (
-            self.possible
+            self.equalities_hold
             and state & self.pre_pos == self.pre_pos
             and not state & self.pre_neg
             and (self.condition is None or self.condition.holds(state))
@@ -195,9 +195,7 @@ class CompiledTask:
         )
         add = self.mask((a.predicate, *sub(a.args)) for a in schema.add)
         delete = self.mask((a.predicate, *sub(a.args)) for a in schema.delete)
-        # never applicable, in any model: an equality fails, or a literal is required both ways
-        # (SEMANTICS.md §7: within one formula an atom is one atom, even when it is hidden)
-        possible = not pre_pos & pre_neg and all(
+        equalities_hold = all(
             (binding.get(e.left, e.left) == binding.get(e.right, e.right)) == e.positive
             for e in schema.equalities
         )
@@ -209,7 +207,7 @@ class CompiledTask:
             add=add,
             delete=delete,
             keep=~delete,
-            possible=possible,
+            equalities_hold=equalities_hold,
             cost=self._cost(schema, sub),
             pre_predicates=self.predicate_mask(lit.atom.predicate for lit in schema.pre),
         )
@@ -298,12 +296,6 @@ class CompiledTask:
         missing = [(a, True) for a in self.atoms_in(action.pre_pos & ~state)]
         missing += [(a, False) for a in self.atoms_in(action.pre_neg & state)]
         return missing
-
-    def impossible_parts(self, action: GroundAction) -> list[str]:
-        """Why an action can never apply, in any model: atoms its precondition requires both
-        ways, and its failing equalities."""
-        both = [f"{t} together with (not {t})" for t in self.texts(action.pre_pos & action.pre_neg)]
-        return both + self.unmet_equalities(action)
 
     def unmet_equalities(self, action: GroundAction) -> list[str]:
         binding = {p.name: a for p, a in zip(action.schema.params, action.args, strict=True)}

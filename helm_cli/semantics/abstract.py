@@ -18,7 +18,8 @@ an atom the goal, or a later step that matters, reads; the others cannot change 
    ``belief_limit`` states;
 4. a SAT encoding with one "fired" variable per uncertain step, linear in the plan's length,
    solved with `python-sat` under a conflict budget; a budget that runs out gives
-   ``UNDECIDED``, never a guess.
+   ``UNDECIDED``, never a guess. One formula per plan serves every model asked about
+   (:mod:`helm_cli.semantics.incremental`), so later checks of that plan go straight to it.
 
 Under ``strict`` the projection is deterministic and a plain progression is exact.
 """
@@ -33,7 +34,6 @@ from functools import cached_property
 from typing import TYPE_CHECKING
 
 from helm_cli.compiling.compiled import CompiledTask, GroundAction
-from helm_cli.semantics.sat import EncodedStep
 from helm_cli.semantics.validation import Semantics
 
 if TYPE_CHECKING:
@@ -92,6 +92,9 @@ class ForcedNoop:
     false_pos: int
     true_neg: int
 
+
+# a step of the cone: (equalities hold, visible pre+, visible pre-, add, delete, uncertain)
+EncodedStep = tuple[bool, int, int, int, int, bool]
 
 DEFAULT_CONFLICT_BUDGET = 100_000
 # reachable states on the cone (atoms that still matter) tracked before falling back to SAT:
@@ -181,7 +184,7 @@ class AbstractChecker:
         kept: list[EncodedStep] = []
         after: list[int] = []
         for a in reversed(actions):
-            if not a.possible:
+            if not a.equalities_hold:
                 continue  # certainly never applies: a no-op in every execution
             add, delete = a.add & need, a.delete & need
             if add | delete:
@@ -197,8 +200,10 @@ class AbstractChecker:
     def _noop_sliced(self, actions: Sequence[GroundAction], lam: int) -> ModelCheck:
         """§2 under ``noop`` on the cone: three-valued, two witnesses, then SAT."""
         c = self.compiled
-        memo = self._memo(actions, lam) if isinstance(actions, tuple) else None
-        formula = memo.formula if memo is not None else None
+        if not isinstance(actions, tuple):
+            actions = tuple(actions)  # kept by identity with its formula: must not change
+        memo = self._memo(actions, lam)
+        formula = memo.formula
         if formula is not None and formula.covers(lam):
             # the plan already has a formula: one solve under assumptions costs less than the
             # cheap stages (the cone alone is a pass over the plan); words on demand
@@ -229,12 +234,8 @@ class AbstractChecker:
             verdict = Verdict.VALID if found else Verdict.INVALID
             why = "" if found else "no resolution of the uncertain steps reaches the goal"
             return ModelCheck(verdict, "belief", why)
-        if memo is not None:
-            formula = memo.formula_for(c, lam, self._lists)
-            return self._answer(formula.valid(lam, self.conflict_budget), actions, lam)
-        from helm_cli.semantics.sat import encode_and_solve  # most checks never get here
-
-        return self._answer(encode_and_solve(steps, init, gp, gn, self.conflict_budget))
+        formula = memo.formula_for(c, lam, self._lists)
+        return self._answer(formula.valid(lam, self.conflict_budget), actions, lam)
 
     def _memo(self, actions: tuple[GroundAction, ...], lam: int) -> _PlanMemo:
         """What the checker keeps about an immutable plan: the widest model it was asked about
@@ -276,11 +277,15 @@ class AbstractChecker:
         c = self.compiled
         state = init
         for index, s in enumerate(steps, start=1):
-            if not (s.action.possible and state & s.pre_pos == s.pre_pos and not state & s.pre_neg):
+            if not (
+                s.action.equalities_hold
+                and state & s.pre_pos == s.pre_pos
+                and not state & s.pre_neg
+            ):
                 unmet = (
                     c.texts(s.pre_pos & ~state)
                     + [f"(not {t})" for t in c.texts(s.pre_neg & state)]
-                    + c.impossible_parts(s.action)
+                    + c.unmet_equalities(s.action)
                 )
                 return (
                     state,
@@ -319,7 +324,7 @@ class AbstractChecker:
         forced_noops: list[ForcedNoop] = []
         for index, a in enumerate(actions, start=1):
             pre_pos, pre_neg = a.pre_pos & visible, a.pre_neg & visible
-            if not a.possible or pre_pos & false or pre_neg & true:
+            if not a.equalities_hold or pre_pos & false or pre_neg & true:
                 forced_noops.append(ForcedNoop(index, a, pre_pos & false, pre_neg & true))
                 continue
             add, delete = a.add & visible, a.delete & visible
@@ -364,7 +369,7 @@ class AbstractChecker:
     def describe_noop(self, forced: ForcedNoop) -> str:
         c = self.compiled
         why = c.texts(forced.false_pos) + [f"(not {t})" for t in c.texts(forced.true_neg)]
-        why += c.impossible_parts(forced.action)
+        why += c.unmet_equalities(forced.action)
         step = f"step {forced.step} {forced.action.text()}"
         return f"{step} cannot apply, {', '.join(why)} being false"
 

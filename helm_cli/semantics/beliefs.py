@@ -32,7 +32,9 @@ def belief_check(
         action = s.action
         successors: set[int] = set()
         for state in belief:
-            holds = action.possible and state & s.pre_pos == s.pre_pos and not state & s.pre_neg
+            holds = (
+                action.equalities_hold and state & s.pre_pos == s.pre_pos and not state & s.pre_neg
+            )
             if not holds:
                 if strict:
                     continue  # this execution fails here

@@ -13,8 +13,9 @@ selector variable ``h_p`` ("``p`` is hidden") per predicate of a *scope*:
 
 Each check is then one call under the assumptions ``h_p ↔ p ∈ Λ``, and clauses learnt for one
 model are sound for every other. The steps kept are the backward cone with every predicate
-visible, a superset of each model's cone, so every answer is exact. Steps certain in every model
-of the scope keep the constant folding of :mod:`helm_cli.semantics.sat`.
+visible, a superset of each model's cone, so every answer is exact. Atoms whose value is still a
+constant are folded away (most steps of a long plan touch only constants, or set atoms to
+constants), so the formula is linear in the plan's length and usually small.
 """
 
 from __future__ import annotations
@@ -72,7 +73,7 @@ class PlanFormula:
         need = compiled.goal_pos | compiled.goal_neg
         kept: list[tuple[GroundAction, int, int]] = []
         for a in reversed(actions):
-            if not a.possible:
+            if not a.equalities_hold:
                 continue  # a no-op in every execution of every model
             add, delete = a.add & need, a.delete & need
             if add | delete:

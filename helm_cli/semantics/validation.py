@@ -71,7 +71,7 @@ def is_valid(compiled: CompiledTask, actions: Sequence[GroundAction], semantics:
     state = compiled.init
     strict = semantics is Semantics.STRICT
     for a in actions:
-        if a.possible and state & a.pre_pos == a.pre_pos and not state & a.pre_neg:
+        if a.equalities_hold and state & a.pre_pos == a.pre_pos and not state & a.pre_neg:
             state = (state & a.keep) | a.add
         elif strict:
             return False
@@ -117,7 +117,7 @@ def validate(
                 state = action.progress(state)
                 continue
         elif (  # GroundAction.applicable, inlined: this loop is most of validating a plan
-            action.possible
+            action.equalities_hold
             and state & action.pre_pos == action.pre_pos
             and not state & action.pre_neg
         ):
