@@ -19,6 +19,8 @@ from helm_cli.loading.load import read_text
 from helm_cli.loading.plans import Plan, PlanStep, check_plan, check_step, parse_line
 from helm_cli.loading.task import ActionSchema, GroundAtom, Task, atom_text, formula_literals
 
+AtomLists = tuple[list[int], list[int], list[int], list[int]]
+
 
 def bits(mask: int) -> Iterator[int]:
     """The positions of the set bits of ``mask``, lowest first."""
@@ -95,6 +97,8 @@ class CompiledTask:
         self.atom_index: dict[GroundAtom, int] = {}
         self._predicate_atoms = [0] * len(self.predicates)
         self._actions: dict[tuple[str, tuple[str, ...]], GroundAction] = {}
+        # by identity; each entry holds its action, so an id is never reused while listed
+        self._lists: dict[int, tuple[GroundAction, AtomLists]] = {}
         # plan-file line -> its checked, compiled step (None: blank or comment) and declared cost
         self._lines: dict[str, tuple[GroundAction | None, float | None]] = {}
         self.version = 0  # bumps whenever an atom is interned: caches of atom masks key on it
@@ -175,6 +179,20 @@ class CompiledTask:
         return result
 
     # actions -----------------------------------------------------------------
+    def atom_lists(self, action: GroundAction) -> AtomLists:
+        """The action's precondition atoms (+, -), add and delete atoms (the add wins) as lists:
+        the SAT encoding walks them for every step of every plan it encodes."""
+        entry = self._lists.get(id(action))
+        if entry is None or entry[0] is not action:
+            lists = (
+                list(bits(action.pre_pos)),
+                list(bits(action.pre_neg)),
+                list(bits(action.add)),
+                list(bits(action.delete & ~action.add)),
+            )
+            entry = self._lists[id(action)] = (action, lists)
+        return entry[1]
+
     def ground(self, name: str, args: Sequence[str]) -> GroundAction:
         """Compile ``(name args...)``; the caller has checked name, arity and argument types."""
         key = (name, tuple(args))

@@ -37,7 +37,7 @@ from helm_cli.compiling.compiled import CompiledTask, GroundAction
 from helm_cli.semantics.validation import Semantics
 
 if TYPE_CHECKING:
-    from helm_cli.semantics.incremental import AtomLists, PlanFormula
+    from helm_cli.semantics.incremental import PlanFormula
 
 
 class Verdict(Enum):
@@ -121,7 +121,6 @@ class AbstractChecker:
         # bounded: searches visit millions of models; a projection is a few ANDs to redo
         self._hidden: OrderedDict[int, tuple[int, int]] = OrderedDict()
         self._plans: OrderedDict[int, _PlanMemo] = OrderedDict()
-        self._lists: dict[int, AtomLists] = {}  # per ground action, for the plan formulas
 
     def hidden_atoms(self, lam: int) -> int:
         version = self.compiled.version
@@ -234,7 +233,7 @@ class AbstractChecker:
             verdict = Verdict.VALID if found else Verdict.INVALID
             why = "" if found else "no resolution of the uncertain steps reaches the goal"
             return ModelCheck(verdict, "belief", why)
-        formula = memo.formula_for(c, lam, self._lists)
+        formula = memo.formula_for(c, lam)
         return self._answer(formula.valid(lam, self.conflict_budget), actions, lam)
 
     def _memo(self, actions: tuple[GroundAction, ...], lam: int) -> _PlanMemo:
@@ -395,9 +394,7 @@ class _PlanMemo:
         self.widest = 0
         self.formula: PlanFormula | None = None
 
-    def formula_for(
-        self, compiled: CompiledTask, lam: int, lists: dict[int, AtomLists]
-    ) -> PlanFormula:
+    def formula_for(self, compiled: CompiledTask, lam: int) -> PlanFormula:
         """The plan's incremental formula, rebuilt only if ``Λ`` hides more than it covers."""
         from helm_cli.semantics.incremental import PlanFormula, reads
 
@@ -405,7 +402,7 @@ class _PlanMemo:
         if formula is None or not formula.covers(lam):
             read = reads(compiled, self.actions) if formula is None else formula.reads
             self.close()
-            formula = PlanFormula(compiled, self.actions, self.widest, read, lists)
+            formula = PlanFormula(compiled, self.actions, self.widest, read)
             self.formula = formula
         return formula
 

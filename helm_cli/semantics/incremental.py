@@ -23,16 +23,12 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import TYPE_CHECKING
 
-from helm_cli.compiling.compiled import CompiledTask, GroundAction, bits
+from helm_cli.compiling.compiled import AtomLists, CompiledTask, GroundAction, bits
 
 TRUE, FALSE = 1, -1  # variable 1 is asserted
 
 if TYPE_CHECKING:
     from pysat.solvers import Minisat22
-
-
-# a ground action's precondition atoms (+, -), add and delete atoms (the add wins)
-AtomLists = tuple[list[int], list[int], list[int], list[int]]
 
 
 def reads(compiled: CompiledTask, actions: Sequence[GroundAction]) -> int:
@@ -59,10 +55,7 @@ class PlanFormula:
         actions: Sequence[GroundAction],
         scope: int,
         read: int,
-        lists: dict[int, AtomLists] | None = None,
     ) -> None:
-        """``lists``: per ground action (by identity; the compiled task keeps its actions), its
-        atoms as lists, shared by the formulas of one checker."""
         self.actions = actions  # held: the checker keys formulas on the plan's identity
         self.reads = read  # reads(compiled, actions)
         self.scope = scope & read
@@ -85,17 +78,9 @@ class PlanFormula:
         guard = {
             x: self.selector[index[atoms[x][0]]] for x in bits(compiled.atoms_of(scope) & need)
         }
-        lists = {} if lists is None else lists
         selectors: dict[int, list[int]] = {}
         for a, add, delete in reversed(kept):
-            listed = lists.get(id(a))
-            if listed is None:
-                listed = lists[id(a)] = (
-                    list(bits(a.pre_pos)),
-                    list(bits(a.pre_neg)),
-                    list(bits(a.add)),
-                    list(bits(a.delete & ~a.add)),
-                )
+            listed = compiled.atom_lists(a)
             chosen = selectors.get(a.pre_predicates)
             if chosen is None:
                 chosen = selectors[a.pre_predicates] = [
