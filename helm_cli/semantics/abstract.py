@@ -34,7 +34,7 @@ from functools import cached_property
 from typing import TYPE_CHECKING
 
 from helm_cli.compiling.compiled import CompiledTask, GroundAction
-from helm_cli.semantics.validation import Semantics
+from helm_cli.semantics.validation import Semantics, is_valid
 
 if TYPE_CHECKING:
     from helm_cli.semantics.incremental import PlanFormula
@@ -202,6 +202,12 @@ class AbstractChecker:
         if not isinstance(actions, tuple):
             actions = tuple(actions)  # kept by identity with its formula: must not change
         memo = self._memo(actions, lam)
+        if not lam and memo.deterministic:  # the robot's model: one plain progression
+            if is_valid(c, actions, Semantics.NOOP):
+                return ModelCheck(Verdict.VALID, "progression")
+            return ModelCheck(
+                Verdict.INVALID, "progression", lambda: self._noop_failure(actions, lam)
+            )
         formula = memo.formula
         if formula is not None and formula.covers(lam):
             # the plan already has a formula: one solve under assumptions costs less than the
@@ -387,10 +393,11 @@ class AbstractChecker:
 
 
 class _PlanMemo:
-    __slots__ = ("actions", "formula", "widest")
+    __slots__ = ("actions", "deterministic", "formula", "widest")
 
     def __init__(self, actions: tuple[GroundAction, ...]) -> None:
         self.actions = actions
+        self.deterministic = not any(a.schema.nondeterministic for a in actions)
         self.widest = 0
         self.formula: PlanFormula | None = None
 
