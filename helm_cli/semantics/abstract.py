@@ -37,7 +37,7 @@ from helm_cli.compiling.compiled import CompiledTask, GroundAction
 from helm_cli.semantics.validation import Semantics, is_valid
 
 if TYPE_CHECKING:
-    from helm_cli.semantics.incremental import PlanFormula
+    from helm_cli.semantics.incremental import PlanMemo
 
 
 class Verdict(Enum):
@@ -120,7 +120,7 @@ class AbstractChecker:
         self.belief_limit = belief_limit  # 0: straight to SAT
         # bounded: searches visit millions of models; a projection is a few ANDs to redo
         self._hidden: OrderedDict[int, tuple[int, int]] = OrderedDict()
-        self._plans: OrderedDict[int, _PlanMemo] = OrderedDict()
+        self._plans: OrderedDict[int, PlanMemo] = OrderedDict()
 
     def hidden_atoms(self, lam: int) -> int:
         version = self.compiled.version
@@ -242,14 +242,16 @@ class AbstractChecker:
         formula = memo.formula_for(c, lam)
         return self._answer(formula.valid(lam, self.conflict_budget), actions, lam)
 
-    def _memo(self, actions: tuple[GroundAction, ...], lam: int) -> _PlanMemo:
+    def _memo(self, actions: tuple[GroundAction, ...], lam: int) -> PlanMemo:
         """What the checker keeps about an immutable plan: the widest model it was asked about
         (so its SAT formula is built once, for every model the caller will ask about), and
         that formula."""
         key = id(actions)
         memo = self._plans.get(key)
         if memo is None or memo.actions is not actions:  # new, or an id reused
-            memo = self._plans[key] = _PlanMemo(actions)
+            from helm_cli.semantics.incremental import PlanMemo  # imported once, when needed
+
+            memo = self._plans[key] = PlanMemo(actions)
             if len(self._plans) > PLAN_FORMULAS:
                 self._plans.popitem(last=False)[1].close()
         else:
@@ -390,33 +392,6 @@ class AbstractChecker:
             more = f" (+{len(forced) - 3} more)" if len(forced) > 3 else ""
             failure = f"{failure}: {shown}{more}"
         return failure
-
-
-class _PlanMemo:
-    __slots__ = ("actions", "deterministic", "formula", "widest")
-
-    def __init__(self, actions: tuple[GroundAction, ...]) -> None:
-        self.actions = actions
-        self.deterministic = not any(a.schema.nondeterministic for a in actions)
-        self.widest = 0
-        self.formula: PlanFormula | None = None
-
-    def formula_for(self, compiled: CompiledTask, lam: int) -> PlanFormula:
-        """The plan's incremental formula, rebuilt only if ``Λ`` hides more than it covers."""
-        from helm_cli.semantics.incremental import PlanFormula, reads
-
-        formula = self.formula
-        if formula is None or not formula.covers(lam):
-            read = reads(compiled, self.actions) if formula is None else formula.reads
-            self.close()
-            formula = PlanFormula(compiled, self.actions, self.widest, read)
-            self.formula = formula
-        return formula
-
-    def close(self) -> None:
-        if self.formula is not None:
-            self.formula.close()
-            self.formula = None
 
 
 def _reaches(steps: Sequence[EncodedStep], init: int, gp: int, gn: int, fire: bool) -> bool:

@@ -222,3 +222,32 @@ class PlanFormula:
         if self._solver is not None:
             self._solver.delete()
             self._solver = None
+
+
+class PlanMemo:
+    """What a checker keeps about one immutable plan: whether any of its steps is
+    non-deterministic, the widest model it was asked about (so the formula is built once for
+    every model the caller will ask about), and that formula."""
+
+    __slots__ = ("actions", "deterministic", "formula", "widest")
+
+    def __init__(self, actions: tuple[GroundAction, ...]) -> None:
+        self.actions = actions
+        self.deterministic = not any(a.schema.nondeterministic for a in actions)
+        self.widest = 0
+        self.formula: PlanFormula | None = None
+
+    def formula_for(self, compiled: CompiledTask, lam: int) -> PlanFormula:
+        """The plan's incremental formula, rebuilt only if ``Λ`` hides more than it covers."""
+        formula = self.formula
+        if formula is None or not formula.covers(lam):
+            read = reads(compiled, self.actions) if formula is None else formula.reads
+            self.close()
+            formula = PlanFormula(compiled, self.actions, self.widest, read)
+            self.formula = formula
+        return formula
+
+    def close(self) -> None:
+        if self.formula is not None:
+            self.formula.close()
+            self.formula = None
