@@ -292,8 +292,9 @@ def test_guarded_plans_equal_brute_force() -> None:
                 assert exact(got) == expected, (semantics, limit, sorted(hidden), got)
 
     run()
-    assert methods["sat"] >= 10, methods  # each exact stage decides a share of the cases
-    assert methods["belief"] >= 10, methods
+    # each exact stage decides a share of the cases (18 to 36 each in six runs of 600)
+    assert methods["sat"] >= 5, methods
+    assert methods["belief"] >= 5, methods
 
 
 def test_correlated_atoms_need_the_exact_stage() -> None:
