@@ -93,8 +93,8 @@ class ForcedNoop:
     true_neg: int
 
 
-# a step of the cone: (equalities hold, visible pre+, visible pre-, add, delete, uncertain)
-EncodedStep = tuple[bool, int, int, int, int, bool]
+# a step of the cone: (visible pre+, visible pre-, add, delete, uncertain)
+ConeStep = tuple[int, int, int, int, bool]
 
 DEFAULT_CONFLICT_BUDGET = 100_000
 # reachable states on the cone (atoms that still matter) tracked before falling back to SAT:
@@ -166,7 +166,7 @@ class AbstractChecker:
 
     def cone(
         self, actions: Sequence[GroundAction], lam: int
-    ) -> tuple[list[EncodedStep], list[int], int]:
+    ) -> tuple[list[ConeStep], list[int], int]:
         """The steps that can matter under ``noop``, effects cut to the atoms read later.
 
         Backward cone of influence: an atom matters after step ``i`` when the goal or a later
@@ -180,7 +180,7 @@ class AbstractChecker:
         c = self.compiled
         visible = ~self.hidden_atoms(lam)
         need = (c.goal_pos | c.goal_neg) & visible
-        kept: list[EncodedStep] = []
+        kept: list[ConeStep] = []
         after: list[int] = []
         for a in reversed(actions):
             if not a.equalities_hold:
@@ -189,7 +189,7 @@ class AbstractChecker:
             if add | delete:
                 pre_pos, pre_neg = a.pre_pos & visible, a.pre_neg & visible
                 uncertain = bool(a.pre_predicates & lam) or a.schema.nondeterministic
-                kept.append((True, pre_pos, pre_neg, add, delete, uncertain))
+                kept.append((pre_pos, pre_neg, add, delete, uncertain))
                 after.append(need)
                 need |= pre_pos | pre_neg
         kept.reverse()
@@ -212,12 +212,13 @@ class AbstractChecker:
         if formula is not None and formula.covers(lam):
             # the plan already has a formula: one solve under assumptions costs less than the
             # cheap stages (the cone alone is a pass over the plan); words on demand
-            return self._answer(formula.valid(lam, self.conflict_budget), actions, lam)
+            answer = formula.valid(lam, self.conflict_budget)
+            return self.sat_answer(answer, lambda: self._sat_failure(actions, lam))
         visible = ~self.hidden_atoms(lam)
         steps, after, need = self.cone(actions, lam)
         init, gp, gn = c.init & visible & need, c.goal_pos & visible, c.goal_neg & visible
         true, false = init, need & ~init
-        for _, pre_pos, pre_neg, add, delete, uncertain in steps:
+        for pre_pos, pre_neg, add, delete, uncertain in steps:
             if pre_pos & false or pre_neg & true:
                 continue
             if not uncertain and pre_pos & true == pre_pos and pre_neg & false == pre_neg:
@@ -239,8 +240,8 @@ class AbstractChecker:
             verdict = Verdict.VALID if found else Verdict.INVALID
             why = "" if found else "no resolution of the uncertain steps reaches the goal"
             return ModelCheck(verdict, "belief", why)
-        formula = memo.formula_for(c, lam)
-        return self._answer(formula.valid(lam, self.conflict_budget), actions, lam)
+        answer = memo.formula_for(c, lam).valid(lam, self.conflict_budget)
+        return self.sat_answer(answer, lambda: self._sat_failure(actions, lam))
 
     def _memo(self, actions: tuple[GroundAction, ...], lam: int) -> PlanMemo:
         """What the checker keeps about an immutable plan: the widest model it was asked about
@@ -259,9 +260,9 @@ class AbstractChecker:
         memo.widest |= lam
         return memo
 
-    def _answer(
-        self, answer: bool | None, actions: Sequence[GroundAction] = (), lam: int = 0
-    ) -> ModelCheck:
+    def sat_answer(self, answer: bool | None, why: str | Callable[[], str]) -> ModelCheck:
+        """The check a SAT answer makes (``None``: the conflict budget ran out); ``why`` words
+        an invalid one."""
         if answer is None:
             return ModelCheck(
                 Verdict.UNDECIDED,
@@ -270,13 +271,13 @@ class AbstractChecker:
             )
         if answer:
             return ModelCheck(Verdict.VALID, "sat")
-        return ModelCheck(Verdict.INVALID, "sat", lambda: self._sat_failure(actions, lam))
+        return ModelCheck(Verdict.INVALID, "sat", why)
 
     def _sat_failure(self, actions: Sequence[GroundAction], lam: int) -> str:
         """The three-valued words where they exist (the goal literals certainly missed), else
         what SAT proved."""
         generic = "no resolution of the uncertain steps reaches the goal"
-        return (self._noop_failure(actions, lam) if actions else "") or generic
+        return self._noop_failure(actions, lam) or generic
 
     # strict: deterministic -------------------------------------------------------
     def _progress_strict(self, steps: Sequence[ProjectedStep], init: int) -> tuple[int, str]:
@@ -394,18 +395,18 @@ class AbstractChecker:
         return failure
 
 
-def _reaches(steps: Sequence[EncodedStep], init: int, gp: int, gn: int, fire: bool) -> bool:
+def _reaches(steps: Sequence[ConeStep], init: int, gp: int, gn: int, fire: bool) -> bool:
     """One deterministic resolution: every uncertain step that can apply fires (``fire``), or
     none does; reaching the goal proves validity."""
     state = init
-    for _, pre_pos, pre_neg, add, delete, uncertain in steps:
+    for pre_pos, pre_neg, add, delete, uncertain in steps:
         if (fire or not uncertain) and state & pre_pos == pre_pos and not state & pre_neg:
             state = (state & ~delete) | add
     return state & gp == gp and not state & gn
 
 
 def _belief(
-    steps: Sequence[EncodedStep],
+    steps: Sequence[ConeStep],
     after: Sequence[int],
     init: int,
     gp: int,
@@ -418,7 +419,7 @@ def _belief(
     if limit <= 0:
         return None
     belief = {init}
-    for (_, pre_pos, pre_neg, add, delete, uncertain), keep in zip(steps, after, strict=True):
+    for (pre_pos, pre_neg, add, delete, uncertain), keep in zip(steps, after, strict=True):
         reached: set[int] = set()
         for state in belief:
             if state & pre_pos == pre_pos and not state & pre_neg:

@@ -259,17 +259,7 @@ def check(checker: AbstractChecker, actions: Sequence[GroundAction], lam: int) -
     if reached is True and not (strict and quick.may_fail):
         return ModelCheck(Verdict.VALID, "three-valued")
     answer = solve(steps, init, hidden, goal, strict, checker.conflict_budget)
-    if answer is None:
-        return ModelCheck(
-            Verdict.UNDECIDED,
-            "sat",
-            f"SAT conflict budget ({checker.conflict_budget}) exhausted; raise --conflict-budget",
-        )
-    if answer:
-        return ModelCheck(Verdict.VALID, "sat")
-    return ModelCheck(
-        Verdict.INVALID, "sat", "no resolution of the uncertain parts reaches the goal"
-    )
+    return checker.sat_answer(answer, "no resolution of the uncertain parts reaches the goal")
 
 
 def describe_step(checker: AbstractChecker, s: AdlStep, index: int, quick: KleenePass) -> str:

@@ -76,7 +76,7 @@ class PlanFormula:
         # the selector guarding each atom read (precondition or goal) of a scope predicate
         index, atoms = compiled.predicate_index, compiled.atoms
         guard = {
-            x: self.selector[index[atoms[x][0]]] for x in bits(compiled.atoms_of(scope) & need)
+            x: self.selector[index[atoms[x][0]]] for x in bits(compiled.atoms_of(self.scope) & need)
         }
         selectors: dict[int, list[int]] = {}
         for a, add, delete in reversed(kept):
@@ -107,7 +107,6 @@ class PlanFormula:
                     self._clauses.append([hx])
                 else:
                     self.unsatisfiable = True
-        self.size = len(self._clauses)
         self._solver: Minisat22 | None = None
 
     def _fires(
