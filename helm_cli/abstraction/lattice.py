@@ -14,7 +14,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from helm_cli.abstraction.predicates import check_names
-from helm_cli.compiling.compiled import CompiledTask, bits
+from helm_cli.compiling.compiled import CompiledTask
+from helm_cli.compiling.masks import bits
 from helm_cli.errors import OptionError, SourceLocation, locate
 from helm_cli.loading.load import read_text
 from helm_cli.loading.task import Domain

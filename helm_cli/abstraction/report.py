@@ -14,7 +14,8 @@ from helm_cli.abstraction.consistency import (
 )
 from helm_cli.abstraction.lattice import Lattice
 from helm_cli.abstraction.predicates import PredicateRole, predicate_roles
-from helm_cli.compiling.compiled import CompiledTask, bits
+from helm_cli.compiling.compiled import CompiledTask
+from helm_cli.compiling.masks import bits
 from helm_cli.semantics.abstract import AbstractChecker, ModelCheck
 
 LIST_LIMIT = 64

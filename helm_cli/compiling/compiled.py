@@ -9,25 +9,18 @@ the complement of :meth:`CompiledTask.atoms_of`.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterable, Iterator, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 from typing import cast
 
 from helm_cli.compiling.formulas import FALSE, GroundEffect, Grounder, Node, conjoin
+from helm_cli.compiling.masks import bits
 from helm_cli.errors import PDDLSemanticError, SourceLocation
 from helm_cli.loading.load import read_text
 from helm_cli.loading.plans import Plan, PlanStep, check_plan, check_step, parse_line
 from helm_cli.loading.task import ActionSchema, GroundAtom, Task, atom_text, formula_literals
 
 AtomLists = tuple[list[int], list[int], list[int], list[int]]
-
-
-def bits(mask: int) -> Iterator[int]:
-    """The positions of the set bits of ``mask``, lowest first."""
-    while mask:
-        low = mask & -mask
-        yield low.bit_length() - 1
-        mask ^= low
 
 
 @dataclass(frozen=True, slots=True)

@@ -14,6 +14,7 @@ from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from itertools import product
 
+from helm_cli.compiling.masks import bits
 from helm_cli.loading.task import (
     AtomFormula,
     Formula,
@@ -180,8 +181,8 @@ class Grounder:
 
 def text(node: Node, atom_text: Callable[[int], str]) -> str:
     """The ground formula as PDDL (atoms in bit order)."""
-    parts = [atom_text(i) for i in _bits(node.pos)]
-    parts += [f"(not {atom_text(i)})" for i in _bits(node.neg)]
+    parts = [atom_text(i) for i in bits(node.pos)]
+    parts += [f"(not {atom_text(i)})" for i in bits(node.neg)]
     parts += [text(c, atom_text) for c in node.children]
     if len(parts) == 1:
         return parts[0]
@@ -195,17 +196,10 @@ def failed_parts(node: Node, state: int, atom_text: Callable[[int], str]) -> lis
     disjunction none of whose parts holds, with the ground atoms involved."""
     if not node.conjunction:
         return [] if node.holds(state) else [text(node, atom_text)]
-    out = [atom_text(i) for i in _bits(node.pos & ~state)]
-    out += [f"(not {atom_text(i)})" for i in _bits(node.neg & state)]
+    out = [atom_text(i) for i in bits(node.pos & ~state)]
+    out += [f"(not {atom_text(i)})" for i in bits(node.neg & state)]
     out += [text(c, atom_text) for c in node.children if not c.holds(state)]
     return out
-
-
-def _bits(mask: int) -> Iterator[int]:
-    while mask:
-        low = mask & -mask
-        yield low.bit_length() - 1
-        mask ^= low
 
 
 @dataclass(frozen=True, slots=True)

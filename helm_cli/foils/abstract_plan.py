@@ -26,7 +26,8 @@ from collections.abc import Iterator
 from pathlib import Path
 
 from helm_cli.abstraction.writer import write_abstract
-from helm_cli.compiling.compiled import bits, compile_plan
+from helm_cli.compiling.compiled import compile_plan
+from helm_cli.compiling.masks import bits
 from helm_cli.foils.candidates import Candidate, FoilContext
 from helm_cli.loading.plans import parse_plan_text
 from helm_cli.loading.task import Domain, Task

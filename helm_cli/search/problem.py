@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 from enum import Enum
 
 from helm_cli.abstraction.consistency import Foil
-from helm_cli.compiling.compiled import bits
+from helm_cli.compiling.masks import bits
 from helm_cli.semantics.abstract import AbstractChecker, Verdict
 
 

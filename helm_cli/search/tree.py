@@ -17,7 +17,7 @@ import heapq
 from collections.abc import Callable, Sequence
 from dataclasses import replace
 
-from helm_cli.compiling.compiled import bits
+from helm_cli.compiling.masks import bits
 from helm_cli.search.problem import ExplanationProblem, Pair, SearchResult, is_superset_of_any
 
 # (problem, revealed mask, index of the last predicate added, pairs unrefuted at the node) → h

@@ -19,8 +19,9 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
-from helm_cli.compiling.compiled import GroundAction, bits
+from helm_cli.compiling.compiled import GroundAction
 from helm_cli.compiling.formulas import Node, conjoin
+from helm_cli.compiling.masks import bits
 
 if TYPE_CHECKING:
     from helm_cli.semantics.abstract import AbstractChecker, ModelCheck

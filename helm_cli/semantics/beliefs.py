@@ -10,8 +10,9 @@ from __future__ import annotations
 from collections.abc import Sequence
 from itertools import product
 
-from helm_cli.compiling.compiled import GroundAction, bits
+from helm_cli.compiling.compiled import GroundAction
 from helm_cli.compiling.formulas import Node
+from helm_cli.compiling.masks import bits
 from helm_cli.semantics.abstract import AbstractChecker, ModelCheck, Verdict
 from helm_cli.semantics.validation import Semantics
 

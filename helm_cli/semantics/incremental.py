@@ -23,7 +23,8 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import TYPE_CHECKING
 
-from helm_cli.compiling.compiled import AtomLists, CompiledTask, GroundAction, bits
+from helm_cli.compiling.compiled import AtomLists, CompiledTask, GroundAction
+from helm_cli.compiling.masks import bits
 
 TRUE, FALSE = 1, -1  # variable 1 is asserted
 
