@@ -6,6 +6,8 @@ parameter, positive and negative preconditions, and add and delete effects that 
 
 from __future__ import annotations
 
+import itertools
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, replace
 
 from hypothesis import strategies as st
@@ -29,6 +31,7 @@ from helm_cli.loading.task import (
     Task,
     TypedName,
 )
+from helm_cli.semantics.abstract import ModelCheck, Verdict
 
 OBJECTS = ("o0", "o1")
 
@@ -124,6 +127,26 @@ def random_tasks(
 
 
 plans = st.lists(st.integers(0, 1000), min_size=0, max_size=8)
+
+Step = tuple[str, tuple[str, ...]]  # (action name, arguments)
+
+
+def random_steps(rt: RandomTask, indices: list[int]) -> list[Step]:
+    """The steps ``RandomTask.plan`` compiles, as names for the brute-force references."""
+    return [rt.ground[i % len(rt.ground)] for i in indices]
+
+
+def all_nodes(predicates: Sequence[str]) -> Iterator[frozenset[str]]:
+    """Every set of hidden predicates, smallest first."""
+    for size in range(len(predicates) + 1):
+        for combo in itertools.combinations(predicates, size):
+            yield frozenset(combo)
+
+
+def exact(check: ModelCheck) -> bool:
+    """The verdict of a check that must have been decided."""
+    assert check.verdict is not Verdict.UNDECIDED, check
+    return check.valid
 
 
 # ADL: formulas, quantifiers and conditional effects (SEMANTICS.md §7) -------------------------

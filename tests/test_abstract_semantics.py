@@ -30,7 +30,7 @@ from click.testing import CliRunner
 from conftest import DATA
 from hypothesis import event, given, settings
 from hypothesis import strategies as st
-from strategies import RandomTask, plans, random_tasks
+from strategies import RandomTask, Step, all_nodes, exact, plans, random_steps, random_tasks
 
 from helm_cli.cli.main import cli
 from helm_cli.compiling.compiled import CompiledTask, GroundAction, compile_plan
@@ -56,7 +56,6 @@ from helm_cli.semantics.beliefs import belief_check
 from helm_cli.semantics.validation import Semantics
 
 ADDITIVITY = DATA / "lattice" / "additivity"
-Step = tuple[str, tuple[str, ...]]
 
 
 # the reference -------------------------------------------------------------------------------
@@ -129,21 +128,6 @@ def reference_valid(task: Task, plan: Sequence[Step], hidden: frozenset[str], st
     return any(
         all((a in final) == pos for a, pos in goal) for final in executions(steps, init, strict)
     )
-
-
-def all_nodes(predicates: Sequence[str]) -> Iterator[frozenset[str]]:
-    for size in range(len(predicates) + 1):
-        for combo in itertools.combinations(predicates, size):
-            yield frozenset(combo)
-
-
-def exact(check: ModelCheck) -> bool:
-    assert check.verdict is not Verdict.UNDECIDED, check
-    return check.valid
-
-
-def random_steps(rt: RandomTask, indices: list[int]) -> list[Step]:
-    return [rt.ground[i % len(rt.ground)] for i in indices]
 
 
 # random tasks: every node, both semantics ----------------------------------------------------

@@ -18,7 +18,7 @@ import itertools
 from collections.abc import Iterator, Sequence
 
 from hypothesis import assume, event, given, settings
-from strategies import RandomTask, plans, random_adl_tasks
+from strategies import RandomTask, Step, all_nodes, exact, plans, random_adl_tasks, random_steps
 
 from helm_cli.compiling.compiled import CompiledTask, compile_plan
 from helm_cli.loading.plans import parse_plan_text
@@ -34,12 +34,11 @@ from helm_cli.loading.task import (
     Task,
     TypedName,
 )
-from helm_cli.semantics.abstract import AbstractChecker, ModelCheck, Verdict
+from helm_cli.semantics.abstract import AbstractChecker
 from helm_cli.semantics.beliefs import belief_check
 from helm_cli.semantics.validation import Semantics, is_valid
 
 State = frozenset[GroundAtom]
-Step = tuple[str, tuple[str, ...]]
 
 
 # the reference -------------------------------------------------------------------------------
@@ -181,21 +180,6 @@ def reference_valid(task: Task, plan: Sequence[Step], hidden: frozenset[str], st
         goal_parts.append(task.problem.goal_condition)
     goal = JunctionFormula(True, tuple(goal_parts))
     return any(True in values(task, goal, {}, s, hidden) for s in states)
-
-
-def all_nodes(predicates: Sequence[str]) -> Iterator[frozenset[str]]:
-    for size in range(len(predicates) + 1):
-        for combo in itertools.combinations(predicates, size):
-            yield frozenset(combo)
-
-
-def exact(check: ModelCheck) -> bool:
-    assert check.verdict is not Verdict.UNDECIDED, check
-    return check.valid
-
-
-def random_steps(rt: RandomTask, indices: list[int]) -> list[Step]:
-    return [rt.ground[i % len(rt.ground)] for i in indices]
 
 
 # properties ----------------------------------------------------------------------------------

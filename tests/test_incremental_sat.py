@@ -10,14 +10,8 @@ from collections import Counter
 
 from hypothesis import event, given, settings
 from hypothesis import strategies as st
-from strategies import RandomTask, random_tasks
-from test_abstract_semantics import (
-    all_nodes,
-    guarded_cases,
-    plan_text,
-    random_steps,
-    reference_valid,
-)
+from strategies import RandomTask, all_nodes, random_steps, random_tasks
+from test_abstract_semantics import guarded_cases, plan_text, reference_valid
 
 from helm_cli.abstraction.consistency import FoilReport, FoilStatus
 from helm_cli.compiling.compiled import CompiledTask, compile_plan
