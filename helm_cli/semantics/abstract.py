@@ -30,7 +30,7 @@ from collections import OrderedDict
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from enum import Enum
-from functools import cached_property
+from functools import cache, cached_property
 from typing import TYPE_CHECKING
 
 from helm_cli.compiling.compiled import CompiledTask, GroundAction
@@ -250,9 +250,7 @@ class AbstractChecker:
         key = id(actions)
         memo = self._plans.get(key)
         if memo is None or memo.actions is not actions:  # new, or an id reused
-            from helm_cli.semantics.incremental import PlanMemo  # imported once, when needed
-
-            memo = self._plans[key] = PlanMemo(actions)
+            memo = self._plans[key] = _plan_memo()(actions)
             if len(self._plans) > PLAN_FORMULAS:
                 self._plans.popitem(last=False)[1].close()
         else:
@@ -393,6 +391,15 @@ class AbstractChecker:
             more = f" (+{len(forced) - 3} more)" if len(forced) > 3 else ""
             failure = f"{failure}: {shown}{more}"
         return failure
+
+
+@cache
+def _plan_memo() -> type[PlanMemo]:
+    """The class, imported on first use: commands that never check a plan in a model (such as
+    ``validate``) do not load the SAT side."""
+    from helm_cli.semantics.incremental import PlanMemo
+
+    return PlanMemo
 
 
 def _reaches(steps: Sequence[ConeStep], init: int, gp: int, gn: int, fire: bool) -> bool:

@@ -229,13 +229,21 @@ class PlanMemo:
     non-deterministic, the widest model it was asked about (so the formula is built once for
     every model the caller will ask about), and that formula."""
 
-    __slots__ = ("actions", "deterministic", "formula", "widest")
+    __slots__ = ("_deterministic", "actions", "formula", "widest")
 
     def __init__(self, actions: tuple[GroundAction, ...]) -> None:
         self.actions = actions
-        self.deterministic = not any(a.schema.nondeterministic for a in actions)
         self.widest = 0
         self.formula: PlanFormula | None = None
+        self._deterministic: bool | None = None
+
+    @property
+    def deterministic(self) -> bool:
+        """No step is non-deterministic (a FOND domain's): asked only for the robot's model,
+        so most plans never pay the pass."""
+        if self._deterministic is None:
+            self._deterministic = not any(a.schema.nondeterministic for a in self.actions)
+        return self._deterministic
 
     def formula_for(self, compiled: CompiledTask, lam: int) -> PlanFormula:
         """The plan's incremental formula, rebuilt only if ``Λ`` hides more than it covers."""
