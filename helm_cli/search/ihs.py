@@ -1,8 +1,9 @@
 """``ihs``: implicit hitting sets (SEMANTICS.md §6), the exact default.
 
 Keep cores, sets of predicates every explanation must hit, starting from the relevance sets. A
-minimum-cost hitting set ``H`` of the cores (weighted MaxSAT, RC2 from `python-sat`) that
-explains the foils is optimal. Otherwise a pair (foil, Λ) survives ``H``: grow ``S ⊇ H`` to a
+minimum-cost hitting set ``H`` of the cores (:mod:`helm_cli.search.hitting`: weighted MaxSAT,
+RC2 from `python-sat`, or a branch and bound when there are few candidates) that explains the
+foils is optimal. Otherwise a pair (foil, Λ) survives ``H``: grow ``S ⊇ H`` to a
 maximal set that leaves the foil possible; by monotonicity every explanation contains a predicate
 of ``rel \\ S``, the new core, disjoint from ``H``, so the loop progresses. Blocking each found
 explanation's supersets and continuing enumerates minimal explanations in cost order (``-k``).
@@ -17,6 +18,7 @@ from __future__ import annotations
 import math
 from fractions import Fraction
 
+from helm_cli.search.hitting import hitting_sets as solvers
 from helm_cli.search.problem import ExplanationProblem, Pair, SearchResult
 
 
@@ -43,43 +45,34 @@ def _grow(problem: ExplanationProblem, pair: Pair, hitting: int) -> int:
 
 
 def search(problem: ExplanationProblem, k: int = 1, heuristic: str = "") -> SearchResult:
-    from pysat.examples.rc2 import RC2
-    from pysat.formula import WCNF
-
-    var = {b: i + 1 for i, b in enumerate(problem.candidate_bits)}
-    bit_of = {v: b for b, v in var.items()}
     weights = _weights(problem)
-    formula = WCNF()
-    for b in problem.candidate_bits:
-        formula.append([-var[b]], weight=weights[b])
-    cores = {p.relevant for p in problem.pairs}
-    for core in sorted(cores):
-        formula.append([var[b] for b in problem.candidate_bits if core >> b & 1])
+    hitting_sets = solvers(weights, sorted({p.relevant for p in problem.pairs}))
     found: list[int] = []
     rounds = 0
     lower = 0.0  # cost of the last optimal hitting set: a lower bound on the next explanation
-    with RC2(formula) as solver:
+    try:
         while len(found) < k:
             if problem.should_stop() or problem.undecided:
                 return problem.unfinished(
                     "ihs", found, lower, rounds, "stopped before optimality was proven"
                 )
-            model = solver.compute()
-            if model is None:  # fewer than k minimal explanations exist, and all were found
+            hitting = hitting_sets.cheapest()
+            if hitting is None:  # fewer than k minimal explanations exist, and all were found
                 return problem.result(
                     "ihs", found, True, lower, rounds, "every minimal explanation was found"
                 )
             rounds += 1
-            hitting = sum(1 << bit_of[lit] for lit in model if lit > 0 and lit in bit_of)
             lower = max(lower, problem.cost(hitting))
             survivor = problem.first_unrefuted(hitting)
             if survivor is None:
                 found.append(hitting)
                 problem.record(hitting)
-                solver.add_clause([-var[b] for b in problem.candidate_bits if hitting >> b & 1])
+                hitting_sets.block(hitting)
                 continue
             core = _grow(problem, survivor, hitting)
             if core:
-                solver.add_clause([var[b] for b in problem.candidate_bits if core >> b & 1])
+                hitting_sets.add_core(core)
             # an empty core only happens when a stop or an undecided check cut the growth short
+    finally:
+        hitting_sets.close()
     return problem.result("ihs", found, True, problem.cost(found[0]), rounds)
