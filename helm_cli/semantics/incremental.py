@@ -20,13 +20,14 @@ constants), so the formula is linear in the plan's length and usually small.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import TYPE_CHECKING
 
 from helm_cli.compiling.compiled import AtomLists, CompiledTask, GroundAction
 from helm_cli.compiling.masks import bits
 
 TRUE, FALSE = 1, -1  # variable 1 is asserted
+C_ADD_CLAUSE = "minisat22_add_cl"  # python-sat's C function behind Minisat22.add_clause
 
 if TYPE_CHECKING:
     from pysat.solvers import Minisat22
@@ -47,7 +48,8 @@ class PlanFormula:
 
     Atom values are literals; an atom missing from ``values`` is still a constant, given by the
     ``true`` mask, so the long deterministic stretches of a plan cost integer operations only.
-    Variable 1 is asserted: ``TRUE``/``FALSE`` are constants in clauses.
+    Variable 1 is asserted: ``TRUE``/``FALSE`` are constants in clauses. Clauses go to the
+    solver as they are made (see :func:`clause_adder`).
     """
 
     def __init__(
@@ -62,7 +64,11 @@ class PlanFormula:
         self.scope = scope & read
         self.selector = {p: i + 2 for i, p in enumerate(bits(self.scope))}
         self._top = 1 + len(self.selector)
-        self._clauses: list[list[int]] | None = [[TRUE]]
+        from pysat.solvers import Minisat22
+
+        self._solver: Minisat22 | None = Minisat22()
+        self._add, self._handle = clause_adder(self._solver)
+        self._add(self._handle, [TRUE])
         self._values: dict[int, int] = {}
         need = compiled.goal_pos | compiled.goal_neg
         kept: list[tuple[GroundAction, int, int]] = []
@@ -87,7 +93,10 @@ class PlanFormula:
                 chosen = selectors[a.pre_predicates] = [
                     self.selector[p] for p in bits(a.pre_predicates & self.scope)
                 ]
-            fired = self._fires(a, listed, chosen, guard)
+            if chosen or a.schema.nondeterministic:
+                fired = self._fires(a, listed, chosen, guard)
+            else:
+                fired = self._certain_fires(listed, guard)
             if fired != FALSE:
                 self._effects(fired, listed, add, delete)
         self.unsatisfiable = False  # a goal literal no model of the scope can reach
@@ -103,12 +112,11 @@ class PlanFormula:
                     continue
                 hx = guard.get(x)
                 if value != FALSE:
-                    self._clauses.append([value] if hx is None else [hx, value])
+                    self._add(self._handle, [value] if hx is None else [hx, value])
                 elif hx is not None:
-                    self._clauses.append([hx])
+                    self._add(self._handle, [hx])
                 else:
                     self.unsatisfiable = True
-        self._solver: Minisat22 | None = None
 
     def _fires(
         self,
@@ -117,18 +125,61 @@ class PlanFormula:
         selectors: list[int],
         guard: dict[int, int],
     ) -> int:
-        """The literal "the step fires", with its clauses; ``FALSE`` when it never can.
+        """The literal "the step fires", with its clauses, for a step some model of the scope
+        makes uncertain (``selectors``: those of its precondition's predicates) or whose schema
+        is non-deterministic; ``FALSE`` when it never can fire.
 
         It may fire only when each literal holds or is hidden (``h ∨ l``), and must fire when
         every literal holds unless a selector of its precondition is on (the step is then
         uncertain) or its schema is non-deterministic.
         """
-        values, true, clauses = self._values, self._true, self._clauses
-        assert clauses is not None
-        pre_pos, pre_neg, _, _ = listed
-        uncertain = bool(selectors) or action.schema.nondeterministic
+        values, true, add, handle = self._values, self._true, self._add, self._handle
+        get, hidden = values.get, guard.get
+        self._top += 1
+        fired = self._top
+        # the forcing clause, "fires unless hidden or some literal fails"; None: never forced
+        forcing = None if action.schema.nondeterministic else [fired, *selectors]
+        for x in listed[0]:  # positive literals (the two loops differ in signs only)
+            v = get(x)
+            if v is None:
+                if true >> x & 1:
+                    continue  # constantly holds
+                h = hidden(x)
+                if h is None:
+                    return FALSE  # constantly false, and no model hides it
+                add(handle, [-fired, h])
+                forcing = None  # false unless hidden, and then the step may be skipped
+            else:
+                h = hidden(x)
+                add(handle, [-fired, v] if h is None else [-fired, h, v])
+                if forcing is not None:
+                    forcing.append(-v)
+        for x in listed[1]:  # negative literals
+            v = get(x)
+            if v is None:
+                if not true >> x & 1:
+                    continue
+                h = hidden(x)
+                if h is None:
+                    return FALSE
+                add(handle, [-fired, h])
+                forcing = None
+            else:
+                h = hidden(x)
+                add(handle, [-fired, -v] if h is None else [-fired, h, -v])
+                if forcing is not None:
+                    forcing.append(v)
+        if forcing is not None:
+            add(handle, forcing)
+        return fired
+
+    def _certain_fires(self, listed: AtomLists, guard: dict[int, int]) -> int:
+        """:meth:`_fires` for a step no model of the scope makes uncertain, folded where it can
+        be: ``TRUE`` when its literals are constantly true, the literal itself when one is
+        left (the long deterministic stretches of a plan cost no variable)."""
+        values, true, add, handle = self._values, self._true, self._add, self._handle
         needs: list[tuple[int, int | None]] = []  # (literal that must hold, its selector)
-        for atoms, sign in ((pre_pos, 1), (pre_neg, -1)):
+        for atoms, sign in ((listed[0], 1), (listed[1], -1)):
             for x in atoms:
                 v = values.get(x)
                 if v is None:
@@ -140,32 +191,29 @@ class PlanFormula:
                     needs.append((FALSE, h))
                 else:
                     needs.append((sign * v, guard.get(x)))
-        if not needs and not uncertain:
+        if not needs:
             return TRUE
-        if not uncertain and len(needs) == 1:
-            return needs[0][0]  # certain, one literal: it fires exactly when that holds
+        if len(needs) == 1 and needs[0][0] != FALSE:
+            return needs[0][0]  # one literal: it fires exactly when that holds
         self._top += 1
         fired = self._top
-        forcing: list[int] | None = None if action.schema.nondeterministic else [fired]
-        if forcing is not None:
-            forcing += selectors
+        forcing: list[int] | None = [fired]
         for value, h in needs:
             if value == FALSE:
-                clauses.append([-fired, h])  # type: ignore[list-item]
-                forcing = None  # false unless hidden, and then the step may be skipped
+                add(handle, [-fired, h])  # type: ignore[list-item]
+                forcing = None
             else:
-                clauses.append([-fired, value] if h is None else [-fired, h, value])
+                add(handle, [-fired, value] if h is None else [-fired, h, value])
                 if forcing is not None:
                     forcing.append(-value)
         if forcing is not None:
-            clauses.append(forcing)
+            add(handle, forcing)
         return fired
 
     def _effects(self, fired: int, listed: AtomLists, add: int, delete: int) -> None:
         """The atoms a step writes (those of ``add`` and ``delete``, cut to what is read later;
         the add wins) when it fires exactly when ``fired`` holds."""
-        values, clauses = self._values, self._clauses
-        assert clauses is not None
+        values, clause, handle = self._values, self._add, self._handle
         adds, deletes = listed[2], listed[3]
         if fired == TRUE:  # constants, in bulk
             for x in adds + deletes:
@@ -179,7 +227,9 @@ class PlanFormula:
                 old = get(x)
                 if old is not None:
                     top += 1
-                    clauses += ([-top, fired, old], [-fired, top], [-old, top])
+                    clause(handle, [-top, fired, old])
+                    clause(handle, [-fired, top])
+                    clause(handle, [-old, top])
                     values[x] = top
                 elif not true >> x & 1:  # constantly false: true exactly when it fired
                     values[x] = fired
@@ -188,7 +238,9 @@ class PlanFormula:
                 old = get(x)
                 if old is not None:
                     top += 1
-                    clauses += ([-top, old], [-top, -fired], [-old, fired, top])
+                    clause(handle, [-top, old])
+                    clause(handle, [-top, -fired])
+                    clause(handle, [-old, fired, top])
                     values[x] = top
                 elif true >> x & 1:  # constantly true: false exactly when it fired
                     values[x] = -fired
@@ -202,14 +254,9 @@ class PlanFormula:
         """Whether some resolution of the uncertain steps reaches the goal in ``M_hidden``
         (``hidden`` may hold predicates the plan does not read, never others outside the
         scope); ``None``: the conflict budget ran out."""
-        if self.unsatisfiable:
-            return False
         solver = self._solver
-        if solver is None:
-            from pysat.solvers import Minisat22
-
-            solver = self._solver = Minisat22(bootstrap_with=self._clauses)
-            self._clauses = None
+        if self.unsatisfiable or solver is None:
+            return False
         assumptions = [h if hidden >> p & 1 else -h for p, h in self.selector.items()]
         if conflict_budget > 0:
             solver.conf_budget(conflict_budget)
@@ -222,6 +269,21 @@ class PlanFormula:
         if self._solver is not None:
             self._solver.delete()
             self._solver = None
+
+
+def clause_adder(solver: Minisat22) -> tuple[Callable[[object, list[int]], object], object]:
+    """The fastest way to give the solver a clause: ``add(handle, clause)``. python-sat's
+    ``add_clause`` is a Python method around the C function ``pysolvers.minisat22_add_cl``; on
+    formulas of thousands of clauses that wrapper, and a list holding the formula until it was
+    loaded, were a third of the loading time (a 5,144-clause Sokoban foil: 1.7 ms through them,
+    1.2 ms direct). Should a python-sat release move either name, the public method is used."""
+    import pysolvers  # type: ignore[import-not-found]  # python-sat's compiled module
+
+    add = getattr(pysolvers, C_ADD_CLAUSE, None)
+    handle = getattr(solver, "minisat", None)
+    if add is None or handle is None:
+        return (lambda _, clause: solver.add_clause(clause)), None
+    return add, handle
 
 
 class PlanMemo:
