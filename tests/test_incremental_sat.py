@@ -8,6 +8,7 @@ from __future__ import annotations
 import pickle
 from collections import Counter
 
+import pytest
 from hypothesis import event, given, settings
 from hypothesis import strategies as st
 from strategies import RandomTask, all_nodes, random_steps, random_tasks
@@ -17,7 +18,14 @@ from helm_cli.abstraction.consistency import FoilReport, FoilStatus
 from helm_cli.compiling.compiled import CompiledTask, compile_plan
 from helm_cli.loading.plans import parse_plan_text
 from helm_cli.loading.task import Task
-from helm_cli.semantics.abstract import PLAN_FORMULAS, AbstractChecker, ModelCheck, Verdict
+from helm_cli.semantics import incremental
+from helm_cli.semantics.abstract import (
+    PLAN_FORMULAS,
+    QUICK_CONFLICTS,
+    AbstractChecker,
+    ModelCheck,
+    Verdict,
+)
 from helm_cli.semantics.incremental import PlanFormula, reads
 from helm_cli.semantics.validation import Semantics
 
@@ -99,6 +107,65 @@ def test_guarded_plans_one_formula_in_any_order_of_models() -> None:
     run()
     # every node also went through a formula directly; the checker itself reached one too
     assert methods["sat"] >= 5, methods
+
+
+def test_a_probe_that_runs_out_falls_back_exactly(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Once a plan has a formula, a check first gets ``QUICK_CONFLICTS`` conflicts; when they
+    run out (here: always), the witnesses and then a solve with the full budget decide it, and
+    the answer is still exact."""
+    calls: Counter[str] = Counter()
+    original = PlanFormula.valid
+
+    def probe_runs_out(self: PlanFormula, hidden: int, conflict_budget: int) -> bool | None:
+        if conflict_budget == QUICK_CONFLICTS:
+            calls["probe"] += 1
+            return None
+        calls["full"] += 1
+        return original(self, hidden, conflict_budget)
+
+    monkeypatch.setattr(PlanFormula, "valid", probe_runs_out)
+
+    @settings(max_examples=200, deadline=None, database=None)
+    @given(guarded_cases(), st.randoms())
+    def run(case: tuple[Task, list[tuple[str, tuple[str, ...]]]], rng: object) -> None:
+        task, steps = case
+        compiled = CompiledTask(task)
+        actions = compile_plan(compiled, parse_plan_text(plan_text(steps), "guarded.plan"))
+        nodes = list(all_nodes(compiled.predicates))
+        rng.shuffle(nodes)  # type: ignore[attr-defined]
+        checker = AbstractChecker(compiled, Semantics.NOOP, belief_limit=0)
+        for hidden in nodes:
+            got = checker.check(actions, compiled.predicate_mask(hidden))
+            assert got.valid == reference_valid(task, steps, hidden, strict=False), sorted(hidden)
+
+    run()
+    assert calls["probe"] >= 5 and calls["full"] >= 5, calls
+
+
+@pytest.mark.parametrize("direct", [True, False])
+def test_clauses_reach_the_solver_either_way(direct: bool, monkeypatch: pytest.MonkeyPatch) -> None:
+    """The formula is loaded through python-sat's C function when it is there, else through
+    the public ``add_clause``: both give the same answers."""
+    if not direct:  # as if a python-sat release had renamed it
+        monkeypatch.setattr(incremental, "C_ADD_CLAUSE", "no_such_function")
+
+    @settings(max_examples=150, deadline=None, database=None)
+    @given(guarded_cases())
+    def run(case: tuple[Task, list[tuple[str, tuple[str, ...]]]]) -> None:
+        task, steps = case
+        compiled = CompiledTask(task)
+        actions = compile_plan(compiled, parse_plan_text(plan_text(steps), "guarded.plan"))
+        everything = compiled.predicate_mask(compiled.predicates)
+        formula = PlanFormula(compiled, actions, everything, reads(compiled, actions))
+        assert (formula._handle is not None) == direct
+        try:
+            for hidden in all_nodes(compiled.predicates):
+                expected = reference_valid(task, steps, hidden, strict=False)
+                assert formula.valid(compiled.predicate_mask(hidden), 0) == expected
+        finally:
+            formula.close()
+
+    run()
 
 
 @settings(max_examples=40, deadline=None)

@@ -19,7 +19,8 @@ an atom the goal, or a later step that matters, reads; the others cannot change 
 4. a SAT encoding with one "fired" variable per uncertain step, linear in the plan's length,
    solved with `python-sat` under a conflict budget; a budget that runs out gives
    ``UNDECIDED``, never a guess. One formula per plan serves every model asked about
-   (:mod:`helm_cli.semantics.incremental`), so later checks of that plan go straight to it.
+   (:mod:`helm_cli.semantics.incremental`), so later checks of that plan go straight to it,
+   first with ``QUICK_CONFLICTS`` conflicts, then (if that was not enough) after stages 1-2.
 
 Under ``strict`` the projection is deterministic and a plain progression is exact.
 """
@@ -102,6 +103,7 @@ DEFAULT_CONFLICT_BUDGET = 100_000
 DEFAULT_BELIEF_LIMIT = 32
 HIDDEN_CACHE = 4096
 PLAN_FORMULAS = 64  # plans whose SAT formula is kept (a search has one per foil)
+QUICK_CONFLICTS = 10  # a solve on a plan's formula, before the witnesses get a turn
 
 
 class AbstractChecker:
@@ -209,11 +211,17 @@ class AbstractChecker:
                 Verdict.INVALID, "progression", lambda: self._noop_failure(actions, lam)
             )
         formula = memo.formula
+        probed = False
         if formula is not None and formula.covers(lam):
-            # the plan already has a formula: one solve under assumptions costs less than the
-            # cheap stages (the cone alone is a pass over the plan); words on demand
-            answer = formula.valid(lam, self.conflict_budget)
-            return self.sat_answer(answer, lambda: self._sat_failure(actions, lam))
+            # the plan already has a formula: a solve under assumptions usually costs less than
+            # the cheap stages (the cone alone is a pass over the plan). One that needs more
+            # than a few conflicts may be a valid model a witness shows at once (Sokoban: 1.7 ms
+            # of solving against 0.1 ms), so the witnesses get a turn before the full budget.
+            quick = self.quick_budget()
+            answer = formula.valid(lam, quick)
+            if answer is not None or quick == self.conflict_budget:
+                return self.sat_answer(answer, lambda: self._sat_failure(actions, lam))
+            probed = True
         visible = ~self.hidden_atoms(lam)
         steps, after, need = self.cone(actions, lam)
         init, gp, gn = c.init & visible & need, c.goal_pos & visible, c.goal_neg & visible
@@ -235,13 +243,19 @@ class AbstractChecker:
             return ModelCheck(Verdict.VALID, "three-valued")
         if _reaches(steps, init, gp, gn, True) or _reaches(steps, init, gp, gn, False):
             return ModelCheck(Verdict.VALID, "witness")
-        found = _belief(steps, after, init, gp, gn, self.belief_limit)
+        # after a probe the formula exists and will answer; beliefs would only delay it
+        found = None if probed else _belief(steps, after, init, gp, gn, self.belief_limit)
         if found is not None:
             verdict = Verdict.VALID if found else Verdict.INVALID
             why = "" if found else "no resolution of the uncertain steps reaches the goal"
             return ModelCheck(verdict, "belief", why)
         answer = memo.formula_for(c, lam).valid(lam, self.conflict_budget)
         return self.sat_answer(answer, lambda: self._sat_failure(actions, lam))
+
+    def quick_budget(self) -> int:
+        """The conflicts a solve on an existing formula gets before the witnesses are tried."""
+        budget = self.conflict_budget
+        return QUICK_CONFLICTS if budget <= 0 else min(QUICK_CONFLICTS, budget)
 
     def _memo(self, actions: tuple[GroundAction, ...], lam: int) -> PlanMemo:
         """What the checker keeps about an immutable plan: the widest model it was asked about
