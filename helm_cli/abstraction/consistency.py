@@ -86,11 +86,11 @@ def foreign_foil_warning(checker: AbstractChecker, foil: Foil) -> str:
     written for another problem of the domain does it nearly everywhere, and explains nothing."""
     compiled = checker.compiled
     static = compiled.atoms_of(compiled.predicate_mask(compiled.task.static_predicates))
-    init = compiled.init
+    false, true = static & ~compiled.init, static & compiled.init
     impossible = [
         (index, a)
         for index, a in enumerate(foil.actions, start=1)
-        if not a.equalities_hold or a.pre_pos & static & ~init or a.pre_neg & static & init
+        if not a.equalities_hold or a.pre_pos & false or a.pre_neg & true
     ]
     if len(foil.actions) < 2 or 2 * len(impossible) <= len(foil.actions):
         return ""
