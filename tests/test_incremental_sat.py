@@ -15,7 +15,7 @@ from strategies import RandomTask, all_nodes, random_steps, random_tasks
 from test_abstract_semantics import guarded_cases, plan_text, reference_valid
 
 from helm_cli.abstraction.consistency import FoilReport, FoilStatus
-from helm_cli.compiling.compiled import CompiledTask, compile_plan
+from helm_cli.compiling.compiled import CompiledTask, GroundAction, compile_plan
 from helm_cli.loading.plans import parse_plan_text
 from helm_cli.loading.task import Task
 from helm_cli.semantics import incremental
@@ -30,6 +30,19 @@ from helm_cli.semantics.incremental import PlanFormula, reads
 from helm_cli.semantics.validation import Semantics
 
 long_plans = st.lists(st.integers(0, 1000), min_size=1, max_size=14)
+GuardedCase = tuple[Task, list[tuple[str, tuple[str, ...]]]]
+
+
+def compiled_case(case: GuardedCase) -> tuple[CompiledTask, tuple[GroundAction, ...]]:
+    task, steps = case
+    compiled = CompiledTask(task)
+    return compiled, compile_plan(compiled, parse_plan_text(plan_text(steps), "guarded.plan"))
+
+
+def shuffled_nodes(compiled: CompiledTask, rng: object) -> list[frozenset[str]]:
+    nodes = list(all_nodes(compiled.predicates))
+    rng.shuffle(nodes)  # type: ignore[attr-defined]
+    return nodes
 
 
 @settings(max_examples=300, deadline=None)
@@ -82,12 +95,10 @@ def test_guarded_plans_one_formula_in_any_order_of_models() -> None:
 
     @settings(max_examples=300, deadline=None, database=None)
     @given(guarded_cases(), st.randoms())
-    def run(case: tuple[Task, list[tuple[str, tuple[str, ...]]]], rng: object) -> None:
+    def run(case: GuardedCase, rng: object) -> None:
         task, steps = case
-        compiled = CompiledTask(task)
-        actions = compile_plan(compiled, parse_plan_text(plan_text(steps), "guarded.plan"))
-        nodes = list(all_nodes(compiled.predicates))
-        rng.shuffle(nodes)  # type: ignore[attr-defined]
+        compiled, actions = compiled_case(case)
+        nodes = shuffled_nodes(compiled, rng)
         checker = AbstractChecker(compiled, Semantics.NOOP, conflict_budget=0, belief_limit=0)
         everything = compiled.predicate_mask(compiled.predicates)
         formula = PlanFormula(compiled, actions, everything, reads(compiled, actions))
@@ -127,14 +138,11 @@ def test_a_probe_that_runs_out_falls_back_exactly(monkeypatch: pytest.MonkeyPatc
 
     @settings(max_examples=200, deadline=None, database=None)
     @given(guarded_cases(), st.randoms())
-    def run(case: tuple[Task, list[tuple[str, tuple[str, ...]]]], rng: object) -> None:
+    def run(case: GuardedCase, rng: object) -> None:
         task, steps = case
-        compiled = CompiledTask(task)
-        actions = compile_plan(compiled, parse_plan_text(plan_text(steps), "guarded.plan"))
-        nodes = list(all_nodes(compiled.predicates))
-        rng.shuffle(nodes)  # type: ignore[attr-defined]
+        compiled, actions = compiled_case(case)
         checker = AbstractChecker(compiled, Semantics.NOOP, belief_limit=0)
-        for hidden in nodes:
+        for hidden in shuffled_nodes(compiled, rng):
             got = checker.check(actions, compiled.predicate_mask(hidden))
             assert got.valid == reference_valid(task, steps, hidden, strict=False), sorted(hidden)
 
@@ -151,10 +159,9 @@ def test_clauses_reach_the_solver_either_way(direct: bool, monkeypatch: pytest.M
 
     @settings(max_examples=150, deadline=None, database=None)
     @given(guarded_cases())
-    def run(case: tuple[Task, list[tuple[str, tuple[str, ...]]]]) -> None:
+    def run(case: GuardedCase) -> None:
         task, steps = case
-        compiled = CompiledTask(task)
-        actions = compile_plan(compiled, parse_plan_text(plan_text(steps), "guarded.plan"))
+        compiled, actions = compiled_case(case)
         everything = compiled.predicate_mask(compiled.predicates)
         formula = PlanFormula(compiled, actions, everything, reads(compiled, actions))
         assert (formula._handle is not None) == direct
