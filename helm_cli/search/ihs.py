@@ -23,10 +23,14 @@ from helm_cli.search.problem import ExplanationProblem, Pair, SearchResult
 
 
 def _weights(problem: ExplanationProblem) -> dict[int, int]:
-    """Exact integer weights: costs as decimal fractions over a common denominator."""
-    exact = {b: Fraction(repr(problem.costs[b])) for b in problem.candidate_bits}
-    denominator = math.lcm(*(f.denominator for f in exact.values())) if exact else 1
+    """Exact integer weights: costs as decimal fractions over a common denominator (whole
+    costs, the usual case, skip the fractions)."""
     n = len(problem.candidate_bits)
+    costs = {b: problem.costs[b] for b in problem.candidate_bits}
+    if all(float(c).is_integer() for c in costs.values()):
+        return {b: int(c) * (n + 1) + 1 for b, c in costs.items()}
+    exact = {b: Fraction(repr(c)) for b, c in costs.items()}
+    denominator = math.lcm(*(f.denominator for f in exact.values()))
     return {b: int(f * denominator) * (n + 1) + 1 for b, f in exact.items()}
 
 
