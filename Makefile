@@ -50,8 +50,10 @@ bench: $(VENV)/.dev
 	$(MAKE) bench-paper
 
 # the HELM paper's table (helm-cli bench --suite paper): bench-out/table.md, runs.csv/json, greedy.png
+# One process: two workers on this 2-core machine slow each other's timed runs by 5-30% and make
+# them noisy (README, "The table of the run below"); the whole table still takes about a minute.
 bench-paper: $(VENV)/.dev
-	$(BIN)/helm-cli bench --suite paper --jobs 2 --plans tests/data/plans --out bench-out
+	$(BIN)/helm-cli bench --suite paper --jobs 1 --plans tests/data/plans --out bench-out
 
 fmt: $(VENV)/.test
 	$(BIN)/ruff format helm_cli tests benchmarks scripts
