@@ -12,7 +12,14 @@ import pytest
 from hypothesis import event, given, settings
 from hypothesis import strategies as st
 from strategies import RandomTask, all_nodes, random_steps, random_tasks
-from test_abstract_semantics import guarded_cases, plan_text, reference_valid
+from test_abstract_semantics import (
+    atom,
+    guarded_cases,
+    guarded_task,
+    lit,
+    plan_text,
+    reference_valid,
+)
 
 from helm_cli.abstraction.consistency import FoilReport, FoilStatus
 from helm_cli.compiling.compiled import CompiledTask, GroundAction, compile_plan
@@ -64,6 +71,54 @@ def test_one_formula_equals_the_checker_and_brute_force_in_every_node(
             # the checker's own answer, through its stages, on a list (its own formula)
             assert one_shot.check(list(actions), lam).valid == expected, sorted(hidden)
             event("valid" if expected else "invalid")
+    finally:
+        formula.close()
+
+
+@settings(max_examples=300, deadline=None)
+@given(guarded_cases(), st.data())
+def test_a_narrower_scope_answers_for_each_of_its_models(
+    case: GuardedCase, data: st.DataObject
+) -> None:
+    """A step whose precondition predicates all lie outside the scope is certain in every
+    model the formula answers for: folded to a constant or a literal, or given a variable that
+    must be true when its literals hold."""
+    task, steps = case
+    compiled, actions = compiled_case(case)
+    names = sorted(data.draw(st.sets(st.sampled_from(sorted(compiled.predicates)))))
+    formula = PlanFormula(
+        compiled, actions, compiled.predicate_mask(names), reads(compiled, actions)
+    )
+    try:
+        for hidden in all_nodes(names):
+            expected = reference_valid(task, steps, hidden, strict=False)
+            assert formula.valid(compiled.predicate_mask(hidden), 0) == expected, sorted(hidden)
+    finally:
+        formula.close()
+
+
+def test_a_certain_step_fires_whenever_its_literals_hold() -> None:
+    """With only ``h`` hideable, ``a2`` (no ``h`` in its precondition) is certain in every model
+    of the scope; its literals are variables, set by the uncertain ``a0`` and ``a1``. The goal
+    needs both to fire, and then ``a2`` must fire and delete ``q2``: invalid. (The random
+    cases above almost never build this shape.)"""
+    task = guarded_task(
+        {
+            "a0": ([lit("h")], [atom("q0")], []),
+            "a1": ([lit("h")], [atom("q1")], []),
+            "a2": ([lit("q0"), lit("q1")], [], [atom("q2")]),
+        },
+        {"h", "q2"},
+        [("q0", True), ("q1", True), ("q2", True)],
+    )
+    steps: list[tuple[str, tuple[str, ...]]] = [("a0", ()), ("a1", ()), ("a2", ())]
+    compiled, actions = compiled_case((task, steps))
+    h = compiled.predicate_mask(["h"])
+    formula = PlanFormula(compiled, actions, h, reads(compiled, actions))
+    try:
+        assert not reference_valid(task, steps, frozenset({"h"}), strict=False)
+        assert formula.valid(h, 0) is False
+        assert formula.valid(0, 0) is False
     finally:
         formula.close()
 

@@ -96,7 +96,7 @@ class PlanFormula:
             if chosen or a.schema.nondeterministic:
                 fired = self._fires(a, listed, chosen, guard)
             else:
-                fired = self._certain_fires(listed, guard)
+                fired = self._certain_fires(listed)
             if fired != FALSE:
                 self._effects(fired, listed, add, delete)
         self.unsatisfiable = False  # a goal literal no model of the scope can reach
@@ -173,41 +173,30 @@ class PlanFormula:
             add(handle, forcing)
         return fired
 
-    def _certain_fires(self, listed: AtomLists, guard: dict[int, int]) -> int:
-        """:meth:`_fires` for a step no model of the scope makes uncertain, folded where it can
-        be: ``TRUE`` when its literals are constantly true, the literal itself when one is
-        left (the long deterministic stretches of a plan cost no variable)."""
-        values, true, add, handle = self._values, self._true, self._add, self._handle
-        needs: list[tuple[int, int | None]] = []  # (literal that must hold, its selector)
+    def _certain_fires(self, listed: AtomLists) -> int:
+        """:meth:`_fires` for a step no model of the scope makes uncertain (so none of its
+        atoms is guarded), folded where it can be: ``TRUE`` when its literals are constantly
+        true, the literal itself when one is left (the long deterministic stretches of a plan
+        cost no variable)."""
+        values, true = self._values, self._true
+        needs: list[int] = []  # the literals that must hold
         for atoms, sign in ((listed[0], 1), (listed[1], -1)):
             for x in atoms:
                 v = values.get(x)
-                if v is None:
-                    if (true >> x & 1) == (sign > 0):
-                        continue  # constantly holds
-                    h = guard.get(x)
-                    if h is None:
-                        return FALSE  # constantly false, and no model hides it
-                    needs.append((FALSE, h))
-                else:
-                    needs.append((sign * v, guard.get(x)))
+                if v is not None:
+                    needs.append(sign * v)
+                elif (true >> x & 1) != (sign > 0):
+                    return FALSE  # constantly false, and no model hides it
         if not needs:
             return TRUE
-        if len(needs) == 1 and needs[0][0] != FALSE:
-            return needs[0][0]  # one literal: it fires exactly when that holds
+        if len(needs) == 1:
+            return needs[0]  # it fires exactly when that literal holds
+        add, handle = self._add, self._handle
         self._top += 1
         fired = self._top
-        forcing: list[int] | None = [fired]
-        for value, h in needs:
-            if value == FALSE:
-                add(handle, [-fired, h])  # type: ignore[list-item]
-                forcing = None
-            else:
-                add(handle, [-fired, value] if h is None else [-fired, h, value])
-                if forcing is not None:
-                    forcing.append(-value)
-        if forcing is not None:
-            add(handle, forcing)
+        for value in needs:
+            add(handle, [-fired, value])
+        add(handle, [fired, *(-value for value in needs)])  # and must fire when they hold
         return fired
 
     def _effects(self, fired: int, listed: AtomLists, add: int, delete: int) -> None:
@@ -254,9 +243,10 @@ class PlanFormula:
         """Whether some resolution of the uncertain steps reaches the goal in ``M_hidden``
         (``hidden`` may hold predicates the plan does not read, never others outside the
         scope); ``None``: the conflict budget ran out."""
-        solver = self._solver
-        if self.unsatisfiable or solver is None:
+        if self.unsatisfiable:
             return False
+        solver = self._solver
+        assert solver is not None, "a closed formula was asked"
         assumptions = [h if hidden >> p & 1 else -h for p, h in self.selector.items()]
         if conflict_budget > 0:
             solver.conf_budget(conflict_budget)
