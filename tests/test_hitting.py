@@ -31,7 +31,8 @@ def instances(draw: st.DrawFn) -> tuple[dict[int, int], list[int], list[tuple[st
     bits = draw(st.lists(st.integers(0, 20), min_size=1, max_size=7, unique=True))
     weights = {b: draw(st.integers(1, 60)) for b in bits}
     everything = sum(1 << b for b in bits)
-    masks = st.integers(0, everything).map(lambda m: m & everything)
+    # mostly over the candidates; sometimes with other predicates, which no set can use
+    masks = st.integers(0, everything).map(lambda m: m & everything) | st.integers(0, 2**21 - 1)
     cores = draw(st.lists(masks, max_size=4))
     # later steps: add a core, or block the answer just found (what ihs does)
     steps = draw(st.lists(st.tuples(st.sampled_from(["core", "block"]), masks), max_size=6))

@@ -41,11 +41,12 @@ class BranchAndBound:
 
     def __init__(self, weights: dict[int, int], cores: Sequence[int]) -> None:
         self.weights = weights
-        self.cores = list(cores)
+        self.candidates = sum(1 << b for b in weights)
+        self.cores = [c & self.candidates for c in cores]  # as RC2 sees them
         self.blocked: list[int] = []
 
     def add_core(self, core: int) -> None:
-        self.cores.append(core)
+        self.cores.append(core & self.candidates)
 
     def block(self, found: int) -> None:
         self.blocked.append(found)
