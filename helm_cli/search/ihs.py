@@ -18,7 +18,7 @@ from __future__ import annotations
 import math
 from fractions import Fraction
 
-from helm_cli.search.hitting import hitting_sets as solvers
+from helm_cli.search.hitting import hitting_sets
 from helm_cli.search.problem import ExplanationProblem, Pair, SearchResult
 
 
@@ -50,7 +50,7 @@ def _grow(problem: ExplanationProblem, pair: Pair, hitting: int) -> int:
 
 def search(problem: ExplanationProblem, k: int = 1, heuristic: str = "") -> SearchResult:
     weights = _weights(problem)
-    hitting_sets = solvers(weights, sorted({p.relevant for p in problem.pairs}))
+    solver = hitting_sets(weights, sorted({p.relevant for p in problem.pairs}))
     found: list[int] = []
     rounds = 0
     lower = 0.0  # cost of the last optimal hitting set: a lower bound on the next explanation
@@ -60,7 +60,7 @@ def search(problem: ExplanationProblem, k: int = 1, heuristic: str = "") -> Sear
                 return problem.unfinished(
                     "ihs", found, lower, rounds, "stopped before optimality was proven"
                 )
-            hitting = hitting_sets.cheapest()
+            hitting = solver.cheapest()
             if hitting is None:  # fewer than k minimal explanations exist, and all were found
                 return problem.result(
                     "ihs", found, True, lower, rounds, "every minimal explanation was found"
@@ -71,12 +71,12 @@ def search(problem: ExplanationProblem, k: int = 1, heuristic: str = "") -> Sear
             if survivor is None:
                 found.append(hitting)
                 problem.record(hitting)
-                hitting_sets.block(hitting)
+                solver.block(hitting)
                 continue
             core = _grow(problem, survivor, hitting)
             if core:
-                hitting_sets.add_core(core)
+                solver.add_core(core)
             # an empty core only happens when a stop or an undecided check cut the growth short
     finally:
-        hitting_sets.close()
+        solver.close()
     return problem.result("ihs", found, True, problem.cost(found[0]), rounds)
