@@ -13,18 +13,17 @@ from hypothesis import event, given, settings
 from hypothesis import strategies as st
 from strategies import RandomTask, all_nodes, random_steps, random_tasks
 from test_abstract_semantics import (
+    GuardedCase,
     atom,
+    compiled_case,
     guarded_cases,
     guarded_task,
     lit,
-    plan_text,
     reference_valid,
 )
 
 from helm_cli.abstraction.consistency import FoilReport, FoilStatus
-from helm_cli.compiling.compiled import CompiledTask, GroundAction, compile_plan
-from helm_cli.loading.plans import parse_plan_text
-from helm_cli.loading.task import Task
+from helm_cli.compiling.compiled import CompiledTask
 from helm_cli.semantics import incremental
 from helm_cli.semantics.abstract import (
     PLAN_FORMULAS,
@@ -33,17 +32,10 @@ from helm_cli.semantics.abstract import (
     ModelCheck,
     Verdict,
 )
-from helm_cli.semantics.incremental import PlanFormula, reads
+from helm_cli.semantics.incremental import PlanFormula
 from helm_cli.semantics.validation import Semantics
 
 long_plans = st.lists(st.integers(0, 1000), min_size=1, max_size=14)
-GuardedCase = tuple[Task, list[tuple[str, tuple[str, ...]]]]
-
-
-def compiled_case(case: GuardedCase) -> tuple[CompiledTask, tuple[GroundAction, ...]]:
-    task, steps = case
-    compiled = CompiledTask(task)
-    return compiled, compile_plan(compiled, parse_plan_text(plan_text(steps), "guarded.plan"))
 
 
 def shuffled_nodes(compiled: CompiledTask, rng: object) -> list[frozenset[str]]:
@@ -61,7 +53,7 @@ def test_one_formula_equals_the_checker_and_brute_force_in_every_node(
     actions = rt.plan(compiled, indices)
     steps = random_steps(rt, indices)
     everything = compiled.predicate_mask(compiled.predicates)
-    formula = PlanFormula(compiled, actions, everything, reads(compiled, actions))
+    formula = PlanFormula(compiled, actions, everything, compiled.reads(actions))
     one_shot = AbstractChecker(compiled, Semantics.NOOP)
     try:
         for hidden in all_nodes(compiled.predicates):
@@ -87,7 +79,7 @@ def test_a_narrower_scope_answers_for_each_of_its_models(
     compiled, actions = compiled_case(case)
     names = sorted(data.draw(st.sets(st.sampled_from(sorted(compiled.predicates)))))
     formula = PlanFormula(
-        compiled, actions, compiled.predicate_mask(names), reads(compiled, actions)
+        compiled, actions, compiled.predicate_mask(names), compiled.reads(actions)
     )
     try:
         for hidden in all_nodes(names):
@@ -114,7 +106,7 @@ def test_a_certain_step_fires_whenever_its_literals_hold() -> None:
     steps: list[tuple[str, tuple[str, ...]]] = [("a0", ()), ("a1", ()), ("a2", ())]
     compiled, actions = compiled_case((task, steps))
     h = compiled.predicate_mask(["h"])
-    formula = PlanFormula(compiled, actions, h, reads(compiled, actions))
+    formula = PlanFormula(compiled, actions, h, compiled.reads(actions))
     try:
         assert not reference_valid(task, steps, frozenset({"h"}), strict=False)
         assert formula.valid(h, 0) is False
@@ -156,7 +148,7 @@ def test_guarded_plans_one_formula_in_any_order_of_models() -> None:
         nodes = shuffled_nodes(compiled, rng)
         checker = AbstractChecker(compiled, Semantics.NOOP, conflict_budget=0, belief_limit=0)
         everything = compiled.predicate_mask(compiled.predicates)
-        formula = PlanFormula(compiled, actions, everything, reads(compiled, actions))
+        formula = PlanFormula(compiled, actions, everything, compiled.reads(actions))
         try:
             for hidden in nodes:
                 lam = compiled.predicate_mask(hidden)
@@ -218,7 +210,7 @@ def test_clauses_reach_the_solver_either_way(direct: bool, monkeypatch: pytest.M
         task, steps = case
         compiled, actions = compiled_case(case)
         everything = compiled.predicate_mask(compiled.predicates)
-        formula = PlanFormula(compiled, actions, everything, reads(compiled, actions))
+        formula = PlanFormula(compiled, actions, everything, compiled.reads(actions))
         assert (formula._handle is not None) == direct
         try:
             for hidden in all_nodes(compiled.predicates):

@@ -158,6 +158,14 @@ class CompiledTask:
             result |= 1 << self.predicate_index[name]
         return result
 
+    def reads(self, actions: Iterable[GroundAction]) -> int:
+        """The predicates whose hiding can change a plan's verdict: the goal's and the
+        preconditions' (SEMANTICS.md §6's relevance, before it is cut to a model)."""
+        mask = self.goal_predicates
+        for a in actions:
+            mask |= a.pre_predicates
+        return mask
+
     def predicate_names(self, mask: int) -> tuple[str, ...]:
         return tuple(p for i, p in enumerate(self.predicates) if mask >> i & 1)
 

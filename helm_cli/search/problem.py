@@ -78,10 +78,7 @@ class ExplanationProblem:
 
     def __post_init__(self) -> None:
         compiled = self.checker.compiled
-        self.reads = tuple(
-            compiled.goal_predicates | _or(a.pre_predicates for a in foil.actions)
-            for foil in self.foils
-        )
+        self.reads = tuple(compiled.reads(foil.actions) for foil in self.foils)
         self.pairs = tuple(
             Pair(i, model, self.reads[i] & model)
             for model in self.models

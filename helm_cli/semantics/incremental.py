@@ -33,15 +33,6 @@ if TYPE_CHECKING:
     from pysat.solvers import Minisat22
 
 
-def reads(compiled: CompiledTask, actions: Sequence[GroundAction]) -> int:
-    """The predicates whose hiding can change the plan's verdict: the goal's and the
-    preconditions'."""
-    mask = compiled.goal_predicates
-    for a in actions:
-        mask |= a.pre_predicates
-    return mask
-
-
 class PlanFormula:
     """The plan's formula over the models whose hidden predicates (among those it reads) lie in
     ``scope``; :meth:`valid` answers for one of them.
@@ -60,7 +51,7 @@ class PlanFormula:
         read: int,
     ) -> None:
         self.actions = actions  # held: the checker keys formulas on the plan's identity
-        self.reads = read  # reads(compiled, actions)
+        self.reads = read  # compiled.reads(actions)
         self.scope = scope & read
         self.selector = {p: i + 2 for i, p in enumerate(bits(self.scope))}
         self._top = 1 + len(self.selector)
@@ -301,7 +292,7 @@ class PlanMemo:
         """The plan's incremental formula, rebuilt only if ``Λ`` hides more than it covers."""
         formula = self.formula
         if formula is None or not formula.covers(lam):
-            read = reads(compiled, self.actions) if formula is None else formula.reads
+            read = compiled.reads(self.actions) if formula is None else formula.reads
             self.close()
             formula = PlanFormula(compiled, self.actions, self.widest, read)
             self.formula = formula
