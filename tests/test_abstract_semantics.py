@@ -256,15 +256,23 @@ def guarded_cases(draw: st.DrawFn) -> tuple[Task, list[Step]]:
     return task, [(name, ()) for name in plan]
 
 
+GuardedCase = tuple[Task, list[Step]]
+
+
+def compiled_case(case: GuardedCase) -> tuple[CompiledTask, tuple[GroundAction, ...]]:
+    task, steps = case
+    compiled = CompiledTask(task)
+    return compiled, compile_plan(compiled, parse_plan_text(plan_text(steps), "guarded.plan"))
+
+
 def test_guarded_plans_equal_brute_force() -> None:
     methods: Counter[str] = Counter()
 
     @settings(max_examples=600, deadline=None, database=None)
     @given(guarded_cases())
-    def run(case: tuple[Task, list[Step]]) -> None:
+    def run(case: GuardedCase) -> None:
         task, steps = case
-        compiled = CompiledTask(task)
-        actions = compile_plan(compiled, parse_plan_text(plan_text(steps), "guarded.plan"))
+        compiled, actions = compiled_case(case)
         # belief_limit 0 sends what the cheap stages leave to SAT; the default, to beliefs
         for semantics, limit in itertools.product(Semantics, (0, DEFAULT_BELIEF_LIMIT)):
             checker = AbstractChecker(compiled, semantics, conflict_budget=0, belief_limit=limit)
