@@ -89,6 +89,7 @@ class CompiledTask:
         self.atoms: list[GroundAtom] = []
         self.atom_index: dict[GroundAtom, int] = {}
         self._predicate_atoms = [0] * len(self.predicates)
+        self.atom_predicates: list[int] = []  # each atom's predicate, as its index
         self._actions: dict[tuple[str, tuple[str, ...]], GroundAction] = {}
         # by identity; each entry holds its action, so an id is never reused while listed
         self._lists: dict[int, tuple[GroundAction, AtomLists]] = {}
@@ -132,7 +133,9 @@ class CompiledTask:
             index = len(self.atoms)
             self.atoms.append(atom)
             self.atom_index[atom] = index
-            self._predicate_atoms[self.predicate_index[atom[0]]] |= 1 << index
+            predicate = self.predicate_index[atom[0]]
+            self.atom_predicates.append(predicate)
+            self._predicate_atoms[predicate] |= 1 << index
             self.version += 1
         return index
 

@@ -71,11 +71,11 @@ class PlanFormula:
                 kept.append((a, add, delete & ~add))
                 need |= a.pre_pos | a.pre_neg
         self._true = compiled.init & need
-        # the selector guarding each atom read (precondition or goal) of a scope predicate
-        index, atoms = compiled.predicate_index, compiled.atoms
-        guard = {
-            x: self.selector[index[atoms[x][0]]] for x in bits(compiled.atoms_of(self.scope) & need)
-        }
+        # the selector guarding the atoms of each predicate (0: not in the scope, unguarded)
+        guard = [0] * len(compiled.predicates)
+        for p, h in self.selector.items():
+            guard[p] = h
+        self._guard, self._atom_predicates = guard, compiled.atom_predicates
         selectors: dict[int, list[int]] = {}
         for a, add, delete in reversed(kept):
             listed = compiled.atom_lists(a)
@@ -85,13 +85,13 @@ class PlanFormula:
                     self.selector[p] for p in bits(a.pre_predicates & self.scope)
                 ]
             if chosen or a.schema.nondeterministic:
-                fired = self._fires(a, listed, chosen, guard)
+                fired = self._fires(a, listed, chosen)
             else:
                 fired = self._certain_fires(listed)
             if fired != FALSE:
                 self._effects(fired, listed, add, delete)
         self.unsatisfiable = False  # a goal literal no model of the scope can reach
-        values, true = self._values, self._true
+        values, true, predicate = self._values, self._true, compiled.atom_predicates
         for sign, mask in ((1, compiled.goal_pos), (-1, compiled.goal_neg)):
             for x in bits(mask):
                 v = values.get(x)
@@ -101,10 +101,10 @@ class PlanFormula:
                     value = TRUE if (true >> x & 1) == (sign > 0) else FALSE
                 if value == TRUE:
                     continue
-                hx = guard.get(x)
+                hx = guard[predicate[x]]
                 if value != FALSE:
-                    self._add(self._handle, [value] if hx is None else [hx, value])
-                elif hx is not None:
+                    self._add(self._handle, [hx, value] if hx else [value])
+                elif hx:
                     self._add(self._handle, [hx])
                 else:
                     self.unsatisfiable = True
@@ -114,7 +114,6 @@ class PlanFormula:
         action: GroundAction,
         listed: AtomLists,
         selectors: list[int],
-        guard: dict[int, int],
     ) -> int:
         """The literal "the step fires", with its clauses, for a step some model of the scope
         makes uncertain (``selectors``: those of its precondition's predicates) or whose schema
@@ -125,7 +124,7 @@ class PlanFormula:
         uncertain) or its schema is non-deterministic.
         """
         values, true, add, handle = self._values, self._true, self._add, self._handle
-        get, hidden = values.get, guard.get
+        get, guard, predicate = values.get, self._guard, self._atom_predicates
         self._top += 1
         fired = self._top
         # the forcing clause, "fires unless hidden or some literal fails"; None: never forced
@@ -135,14 +134,14 @@ class PlanFormula:
             if v is None:
                 if true >> x & 1:
                     continue  # constantly holds
-                h = hidden(x)
-                if h is None:
+                h = guard[predicate[x]]
+                if not h:
                     return FALSE  # constantly false, and no model hides it
                 add(handle, [-fired, h])
                 forcing = None  # false unless hidden, and then the step may be skipped
             else:
-                h = hidden(x)
-                add(handle, [-fired, v] if h is None else [-fired, h, v])
+                h = guard[predicate[x]]
+                add(handle, [-fired, h, v] if h else [-fired, v])
                 if forcing is not None:
                     forcing.append(-v)
         for x in listed[1]:  # negative literals
@@ -150,14 +149,14 @@ class PlanFormula:
             if v is None:
                 if not true >> x & 1:
                     continue
-                h = hidden(x)
-                if h is None:
+                h = guard[predicate[x]]
+                if not h:
                     return FALSE
                 add(handle, [-fired, h])
                 forcing = None
             else:
-                h = hidden(x)
-                add(handle, [-fired, -v] if h is None else [-fired, h, -v])
+                h = guard[predicate[x]]
+                add(handle, [-fired, h, -v] if h else [-fired, -v])
                 if forcing is not None:
                     forcing.append(v)
         if forcing is not None:
