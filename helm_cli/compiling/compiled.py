@@ -10,7 +10,7 @@ the complement of :meth:`CompiledTask.atoms_of`.
 from __future__ import annotations
 
 from collections.abc import Callable, Iterable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field, replace
 from typing import cast
 
 from helm_cli.compiling.formulas import FALSE, GroundEffect, Grounder, Node, conjoin
@@ -20,7 +20,7 @@ from helm_cli.loading.load import read_text
 from helm_cli.loading.plans import Plan, PlanStep, check_plan, check_step, parse_line
 from helm_cli.loading.task import ActionSchema, GroundAtom, Task, atom_text, formula_literals
 
-AtomLists = tuple[list[int], list[int], list[int], list[int]]
+AtomLists = tuple[tuple[int, ...], tuple[int, ...], tuple[int, ...], tuple[int, ...]]
 
 
 @dataclass(frozen=True, slots=True)
@@ -41,6 +41,18 @@ class GroundAction:
     # conditional effects whose condition is not certainly true after grounding
     condition: Node | None = None
     effects: tuple[GroundEffect, ...] = ()
+    # the atoms of pre_pos, pre_neg, add and delete (the add wins), listed once from the
+    # masks: the SAT encoding walks them for every step of every plan it encodes
+    atoms: AtomLists = field(init=False, compare=False, repr=False)
+
+    def __post_init__(self) -> None:
+        listed = (
+            tuple(bits(self.pre_pos)),
+            tuple(bits(self.pre_neg)),
+            tuple(bits(self.add)),
+            tuple(bits(self.delete & ~self.add)),
+        )
+        object.__setattr__(self, "atoms", listed)
 
     @property
     def adl(self) -> bool:
@@ -91,8 +103,6 @@ class CompiledTask:
         self._predicate_atoms = [0] * len(self.predicates)
         self.atom_predicates: list[int] = []  # each atom's predicate, as its index
         self._actions: dict[tuple[str, tuple[str, ...]], GroundAction] = {}
-        # by identity; each entry holds its action, so an id is never reused while listed
-        self._lists: dict[int, tuple[GroundAction, AtomLists]] = {}
         # plan-file line -> its checked, compiled step (None: blank or comment) and declared cost
         self._lines: dict[str, tuple[GroundAction | None, float | None]] = {}
         self.version = 0  # bumps whenever an atom is interned: caches of atom masks key on it
@@ -104,6 +114,8 @@ class CompiledTask:
         self.goal_neg = self.mask(a for a, positive in task.problem.goal if not positive)
         self.goal_predicates = self.predicate_mask(a[0] for a, _ in task.problem.goal)
         self.adl = task.adl
+        # some action has a non-deterministic effect (helm-cli's own FOND abstractions)
+        self.fond = any(a.nondeterministic for a in task.domain.actions.values())
         self.grounder = Grounder(task, self.intern)
         self.goal_condition: Node | None = None
         condition = task.problem.goal_condition
@@ -183,20 +195,6 @@ class CompiledTask:
         return result
 
     # actions -----------------------------------------------------------------
-    def atom_lists(self, action: GroundAction) -> AtomLists:
-        """The action's precondition atoms (+, -), add and delete atoms (the add wins) as lists:
-        the SAT encoding walks them for every step of every plan it encodes."""
-        entry = self._lists.get(id(action))
-        if entry is None or entry[0] is not action:
-            lists = (
-                list(bits(action.pre_pos)),
-                list(bits(action.pre_neg)),
-                list(bits(action.add)),
-                list(bits(action.delete & ~action.add)),
-            )
-            entry = self._lists[id(action)] = (action, lists)
-        return entry[1]
-
     def ground(self, name: str, args: Sequence[str]) -> GroundAction:
         """Compile ``(name args...)``; the caller has checked name, arity and argument types."""
         key = (name, tuple(args))
@@ -240,8 +238,6 @@ class CompiledTask:
 
     def _ground_adl(self, action: GroundAction, binding: dict[str, str]) -> GroundAction:
         """The formula part of an ADL action: quantifiers expand over this step's objects."""
-        from dataclasses import replace
-
         schema = action.schema
         condition = None
         if schema.condition is not None:

@@ -23,7 +23,7 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 from typing import TYPE_CHECKING
 
-from helm_cli.compiling.compiled import AtomLists, CompiledTask, GroundAction
+from helm_cli.compiling.compiled import CompiledTask, GroundAction
 from helm_cli.compiling.masks import bits
 
 TRUE, FALSE = 1, -1  # variable 1 is asserted
@@ -75,21 +75,7 @@ class PlanFormula:
         guard = [0] * len(compiled.predicates)
         for p, h in self.selector.items():
             guard[p] = h
-        self._guard, self._atom_predicates = guard, compiled.atom_predicates
-        selectors: dict[int, list[int]] = {}
-        for a, add, delete in reversed(kept):
-            listed = compiled.atom_lists(a)
-            chosen = selectors.get(a.pre_predicates)
-            if chosen is None:
-                chosen = selectors[a.pre_predicates] = [
-                    self.selector[p] for p in bits(a.pre_predicates & self.scope)
-                ]
-            if chosen or a.schema.nondeterministic:
-                fired = self._fires(a, listed, chosen)
-            else:
-                fired = self._certain_fires(listed)
-            if fired != FALSE:
-                self._effects(fired, listed, add, delete)
+        self._true, self._top = self._encode(kept, guard, compiled.atom_predicates)
         self.unsatisfiable = False  # a goal literal no model of the scope can reach
         values, true, predicate = self._values, self._true, compiled.atom_predicates
         for sign, mask in ((1, compiled.goal_pos), (-1, compiled.goal_neg)):
@@ -109,121 +95,134 @@ class PlanFormula:
                 else:
                     self.unsatisfiable = True
 
-    def _fires(
-        self,
-        action: GroundAction,
-        listed: AtomLists,
-        selectors: list[int],
-    ) -> int:
-        """The literal "the step fires", with its clauses, for a step some model of the scope
-        makes uncertain (``selectors``: those of its precondition's predicates) or whose schema
-        is non-deterministic; ``FALSE`` when it never can fire.
-
-        It may fire only when each literal holds or is hidden (``h ∨ l``), and must fire when
-        every literal holds unless a selector of its precondition is on (the step is then
-        uncertain) or its schema is non-deterministic.
-        """
-        values, true, add, handle = self._values, self._true, self._add, self._handle
-        get, guard, predicate = values.get, self._guard, self._atom_predicates
-        self._top += 1
-        fired = self._top
-        # the forcing clause, "fires unless hidden or some literal fails"; None: never forced
-        forcing = None if action.schema.nondeterministic else [fired, *selectors]
-        for x in listed[0]:  # positive literals (the two loops differ in signs only)
-            v = get(x)
-            if v is None:
-                if true >> x & 1:
-                    continue  # constantly holds
-                h = guard[predicate[x]]
-                if not h:
-                    return FALSE  # constantly false, and no model hides it
-                add(handle, [-fired, h])
-                forcing = None  # false unless hidden, and then the step may be skipped
-            else:
-                h = guard[predicate[x]]
-                add(handle, [-fired, h, v] if h else [-fired, v])
-                if forcing is not None:
-                    forcing.append(-v)
-        for x in listed[1]:  # negative literals
-            v = get(x)
-            if v is None:
-                if not true >> x & 1:
+    def _encode(
+        self, kept: list[tuple[GroundAction, int, int]], guard: list[int], predicate: list[int]
+    ) -> tuple[int, int]:
+        """Each kept step's clauses, in plan order: first the literal "the step fires" (a
+        variable, a constant, or an existing literal), then its writes. Returns the mask of
+        atoms still constantly true and the last variable used. One loop with everything in
+        locals: as three methods per step the calls and attribute loads cost 7% of a Sokoban
+        build."""
+        selectors: dict[int, list[int]] = {}
+        values, get, clause, handle = self._values, self._values.get, self._add, self._handle
+        true, top = self._true, self._top
+        for a, add, delete in reversed(kept):  # kept runs backwards
+            pos, neg, adds, deletes = a.atoms
+            chosen = selectors.get(a.pre_predicates)
+            if chosen is None:
+                chosen = selectors[a.pre_predicates] = [
+                    self.selector[p] for p in bits(a.pre_predicates & self.scope)
+                ]
+            nondeterministic = a.schema.nondeterministic
+            if chosen or nondeterministic:
+                # uncertain in some model of the scope, or non-deterministic: a variable. It
+                # may fire only when each literal holds or is hidden (h ∨ l), and must fire
+                # when every literal holds unless a selector of its precondition is on (the
+                # step is then uncertain) or its schema is non-deterministic (no forcing)
+                top += 1
+                fired = top
+                forcing = None if nondeterministic else [fired, *chosen]
+                for x in pos:  # the two loops differ in signs only
+                    v = get(x)
+                    if v is None:
+                        if true >> x & 1:
+                            continue  # constantly holds
+                        h = guard[predicate[x]]
+                        if not h:
+                            fired = FALSE  # constantly false, and no model hides it
+                            break
+                        clause(handle, [-fired, h])
+                        forcing = None  # false unless hidden, and then the step may be skipped
+                    else:
+                        h = guard[predicate[x]]
+                        clause(handle, [-fired, h, v] if h else [-fired, v])
+                        if forcing is not None:
+                            forcing.append(-v)
+                if fired == FALSE:
                     continue
-                h = guard[predicate[x]]
-                if not h:
-                    return FALSE
-                add(handle, [-fired, h])
-                forcing = None
-            else:
-                h = guard[predicate[x]]
-                add(handle, [-fired, h, -v] if h else [-fired, -v])
+                for x in neg:
+                    v = get(x)
+                    if v is None:
+                        if not true >> x & 1:
+                            continue
+                        h = guard[predicate[x]]
+                        if not h:
+                            fired = FALSE
+                            break
+                        clause(handle, [-fired, h])
+                        forcing = None
+                    else:
+                        h = guard[predicate[x]]
+                        clause(handle, [-fired, h, -v] if h else [-fired, -v])
+                        if forcing is not None:
+                            forcing.append(v)
+                if fired == FALSE:
+                    continue
                 if forcing is not None:
-                    forcing.append(v)
-        if forcing is not None:
-            add(handle, forcing)
-        return fired
-
-    def _certain_fires(self, listed: AtomLists) -> int:
-        """:meth:`_fires` for a step no model of the scope makes uncertain (so none of its
-        atoms is guarded), folded where it can be: ``TRUE`` when its literals are constantly
-        true, the literal itself when one is left (the long deterministic stretches of a plan
-        cost no variable)."""
-        values, true = self._values, self._true
-        needs: list[int] = []  # the literals that must hold
-        for atoms, sign in ((listed[0], 1), (listed[1], -1)):
-            for x in atoms:
-                v = values.get(x)
-                if v is not None:
-                    needs.append(sign * v)
-                elif (true >> x & 1) != (sign > 0):
-                    return FALSE  # constantly false, and no model hides it
-        if not needs:
-            return TRUE
-        if len(needs) == 1:
-            return needs[0]  # it fires exactly when that literal holds
-        add, handle = self._add, self._handle
-        self._top += 1
-        fired = self._top
-        for value in needs:
-            add(handle, [-fired, value])
-        add(handle, [fired, *(-value for value in needs)])  # and must fire when they hold
-        return fired
-
-    def _effects(self, fired: int, listed: AtomLists, add: int, delete: int) -> None:
-        """The atoms a step writes (those of ``add`` and ``delete``, cut to what is read later;
-        the add wins) when it fires exactly when ``fired`` holds."""
-        values, clause, handle = self._values, self._add, self._handle
-        adds, deletes = listed[2], listed[3]
-        if fired == TRUE:  # constants, in bulk
-            for x in adds + deletes:
-                if (add | delete) >> x & 1:
-                    values.pop(x, None)
-            self._true = (self._true & ~delete) | add
-            return
-        true, top, get = self._true, self._top, values.get
-        for x in adds:
-            if add >> x & 1:
-                old = get(x)
-                if old is not None:
-                    top += 1
-                    clause(handle, [-top, fired, old])
-                    clause(handle, [-fired, top])
-                    clause(handle, [-old, top])
-                    values[x] = top
-                elif not true >> x & 1:  # constantly false: true exactly when it fired
-                    values[x] = fired
-        for x in deletes:
-            if delete >> x & 1:
-                old = get(x)
-                if old is not None:
-                    top += 1
-                    clause(handle, [-top, old])
-                    clause(handle, [-top, -fired])
-                    clause(handle, [-old, fired, top])
-                    values[x] = top
-                elif true >> x & 1:  # constantly true: false exactly when it fired
-                    values[x] = -fired
-        self._top = top
+                    clause(handle, forcing)
+            else:
+                # certain in every model of the scope (none of its atoms is guarded): folded
+                # where it can be, TRUE when its literals constantly hold, the one literal
+                # left itself (long deterministic stretches cost no variable)
+                needs: list[int] = []  # the literals that must hold
+                for x in pos:
+                    v = get(x)
+                    if v is not None:
+                        needs.append(v)
+                    elif not true >> x & 1:
+                        fired = FALSE
+                        break
+                else:
+                    for x in neg:
+                        v = get(x)
+                        if v is not None:
+                            needs.append(-v)
+                        elif true >> x & 1:
+                            fired = FALSE
+                            break
+                    else:
+                        if not needs:
+                            fired = TRUE
+                        elif len(needs) == 1:
+                            fired = needs[0]
+                        else:
+                            top += 1
+                            fired = top
+                            for value in needs:
+                                clause(handle, [-fired, value])
+                            clause(handle, [fired, *(-value for value in needs)])  # must fire
+                if fired == FALSE:
+                    continue
+            # the writes, cut to the atoms read later (``add`` and ``delete``; the add wins)
+            if fired == TRUE:  # constants, in bulk
+                for x in adds + deletes:
+                    if (add | delete) >> x & 1:
+                        values.pop(x, None)
+                true = (true & ~delete) | add
+                continue
+            for x in adds:
+                if add >> x & 1:
+                    old = get(x)
+                    if old is not None:
+                        top += 1
+                        clause(handle, [-top, fired, old])
+                        clause(handle, [-fired, top])
+                        clause(handle, [-old, top])
+                        values[x] = top
+                    elif not true >> x & 1:  # constantly false: true exactly when it fired
+                        values[x] = fired
+            for x in deletes:
+                if delete >> x & 1:
+                    old = get(x)
+                    if old is not None:
+                        top += 1
+                        clause(handle, [-top, old])
+                        clause(handle, [-top, -fired])
+                        clause(handle, [-old, fired, top])
+                        values[x] = top
+                    elif true >> x & 1:  # constantly true: false exactly when it fired
+                        values[x] = -fired
+        return true, top
 
     def covers(self, hidden: int) -> bool:
         """Whether this formula answers for ``M_hidden`` (its scope covers what it hides)."""
@@ -281,8 +280,8 @@ class PlanMemo:
 
     @property
     def deterministic(self) -> bool:
-        """No step is non-deterministic (a FOND domain's): asked only for the robot's model,
-        so most plans never pay the pass."""
+        """No step is non-deterministic: asked only for the robot's model of a FOND domain
+        (helm-cli's own abstractions), so most plans never pay the pass."""
         if self._deterministic is None:
             self._deterministic = not any(a.schema.nondeterministic for a in self.actions)
         return self._deterministic
