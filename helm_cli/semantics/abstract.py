@@ -182,6 +182,8 @@ class AbstractChecker:
         c = self.compiled
         visible = ~self.hidden_atoms(lam)
         need = (c.goal_pos | c.goal_neg) & visible
+        if not need:
+            return [], [], 0  # the goal is hidden: no step can matter (a pass over the plan saved)
         kept: list[ConeStep] = []
         after: list[int] = []
         for a in reversed(actions):
@@ -204,7 +206,7 @@ class AbstractChecker:
         if not isinstance(actions, tuple):
             actions = tuple(actions)  # kept by identity with its formula: must not change
         memo = self._memo(actions, lam)
-        if not lam and memo.deterministic:  # the robot's model: one plain progression
+        if not lam and (not c.fond or memo.deterministic):  # the robot's model: a progression
             if is_valid(c, actions, Semantics.NOOP):
                 return ModelCheck(Verdict.VALID, "progression")
             return ModelCheck(
