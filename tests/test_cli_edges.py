@@ -7,11 +7,18 @@ without the paper (node names, summaries, warnings). Interruptions: ``test_inter
 from __future__ import annotations
 
 import json
+import pickle
 import re
 from pathlib import Path
 
 import pytest
 
+from helm_cli.abstraction.consistency import Foil, minimal_abstraction_set
+from helm_cli.abstraction.lattice import complete_lattice
+from helm_cli.compiling.compiled import CompiledTask, compile_plan_text
+from helm_cli.loading.load import load_task
+from helm_cli.semantics.abstract import AbstractChecker
+from helm_cli.semantics.validation import Semantics
 from tests.cli_process import REPO, STDERR_LIMIT, check_error, run
 from tests.test_interrupts import N, slow_instance
 
@@ -329,6 +336,23 @@ def test_foil_for_another_problem_is_warned_about(tmp_path: Path) -> None:
     assert "3 of its 4 steps can never apply" in warning and "another problem" in warning
     text_out = run("explain", DOMAIN, problem, foil).stdout
     assert text_out.startswith("warning: ")
+
+
+def test_the_warning_survives_pickling(tmp_path: Path) -> None:
+    """The warnings are worded when first read (a search never reads them); a batch worker's
+    result crosses to the parent process pickled, and must carry them made."""
+    problem = tmp_path / "other-problem.pddl"
+    text = PROBLEM.read_text(encoding="utf-8")
+    problem.write_text(text.replace("(can_traverse rover0 w0 w1)", ""), encoding="utf-8")
+    compiled = CompiledTask(load_task(DOMAIN, problem))
+    steps = "(navigate rover0 w0 w1)\n" * 3 + "(sample_rock rover0 store0 w1)\n"
+    foil = Foil("detour", compile_plan_text(compiled, steps, "detour.plan")[0])
+    lattice = complete_lattice(compiled, ("at",))
+    result = minimal_abstraction_set(lattice, AbstractChecker(compiled, Semantics.NOOP), [foil])
+    copy = pickle.loads(pickle.dumps(result))
+    [warning] = copy.warnings
+    assert "3 of its 4 steps can never apply" in warning
+    assert copy.warnings == result.warnings and copy.foils == result.foils
 
 
 def test_fond_abstract_domain_given_to_validate_hints_at_strict(tmp_path: Path) -> None:

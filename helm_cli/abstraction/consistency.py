@@ -52,15 +52,30 @@ class FoilReport:
 
 @dataclass(frozen=True)
 class AbstractionResult:
+    """``warned`` may be a function, as :class:`ModelCheck`'s ``why``: the warnings (e.g. a
+    foil that looks like it is for another problem) cost a pass over every foil, and a search
+    never reads them."""
+
     foils: tuple[FoilReport, ...]
     minimal: tuple[int, ...]
     note: str = ""  # why 𝕄_min is empty, or undecided
     undecided: tuple[int, ...] = ()  # nodes that might belong to 𝕄_min: checks were undecided
-    warnings: tuple[str, ...] = ()  # e.g. a foil that looks like it is for another problem
+    warned: tuple[str, ...] | Callable[[], tuple[str, ...]] = field(default=(), compare=False)
+
+    @cached_property
+    def warnings(self) -> tuple[str, ...]:
+        return self.warned if isinstance(self.warned, tuple) else self.warned()
 
     @property
     def considered(self) -> tuple[str, ...]:
         return tuple(r.foil for r in self.foils if r.status is FoilStatus.CONSIDERED)
+
+    def __reduce__(self) -> tuple[type[AbstractionResult], tuple[object, ...]]:
+        """Pickled (to a worker process) with its warnings made."""
+        return (
+            AbstractionResult,
+            (self.foils, self.minimal, self.note, self.undecided, self.warnings),
+        )
 
 
 def _words(check: ModelCheck) -> Callable[[], str]:
@@ -107,7 +122,11 @@ def minimal_abstraction_set(
 ) -> AbstractionResult:
     """𝕄_min of the lattice; with ``user`` (a one-level lattice, ``--user LEVEL``), a foil
     invalid at that level is reported as already failing for that user."""
-    warnings = tuple(w for w in (foreign_foil_warning(checker, f) for f in foils) if w)
+    given = tuple(foils)
+
+    def warnings() -> tuple[str, ...]:
+        return tuple(w for w in (foreign_foil_warning(checker, f) for f in given) if w)
+
     reports: list[FoilReport] = []
     kept: list[Foil] = []
     per_level: dict[str, dict[int, ModelCheck]] = {}
@@ -143,7 +162,7 @@ def minimal_abstraction_set(
         note = "no foil is left to explain"
         if user is not None and any(r.status is FoilStatus.INVALID_FOR_USER for r in reports):
             note = f"{user} already sees every foil fail"
-        return AbstractionResult(tuple(reports), (), note, warnings=warnings)
+        return AbstractionResult(tuple(reports), (), note, warned=warnings)
     consistent = [
         n for n in nodes if all(per_level[f.name][n].verdict is Verdict.VALID for f in kept)
     ]
