@@ -23,7 +23,7 @@ from test_abstract_semantics import (
 )
 
 from helm_cli.abstraction.consistency import FoilReport, FoilStatus
-from helm_cli.compiling.compiled import CompiledTask
+from helm_cli.compiling.compiled import CompiledTask, GroundAction
 from helm_cli.semantics import incremental
 from helm_cli.semantics.abstract import (
     PLAN_FORMULAS,
@@ -195,6 +195,34 @@ def test_a_probe_that_runs_out_falls_back_exactly(monkeypatch: pytest.MonkeyPatc
 
     run()
     assert calls["probe"] >= 5 and calls["full"] >= 5, calls
+
+
+def test_the_robots_verdict_is_made_once_per_plan(monkeypatch: pytest.MonkeyPatch) -> None:
+    """𝕄_min and then the search ask for the robot's model: one progression answers both."""
+    from helm_cli.semantics import abstract
+
+    runs: Counter[int] = Counter()
+    original = abstract.is_valid
+
+    def counted(compiled: CompiledTask, actions: tuple[GroundAction, ...], how: Semantics) -> bool:
+        runs[id(actions)] += 1
+        return original(compiled, actions, how)
+
+    monkeypatch.setattr(abstract, "is_valid", counted)
+
+    @settings(max_examples=100, deadline=None, database=None)
+    @given(guarded_cases(), st.randoms())
+    def run(case: GuardedCase, rng: object) -> None:
+        task, steps = case
+        compiled, actions = compiled_case(case)
+        checker = AbstractChecker(compiled, Semantics.NOOP)
+        runs.clear()
+        for hidden in [frozenset(), *shuffled_nodes(compiled, rng), frozenset()]:
+            got = checker.check(actions, compiled.predicate_mask(hidden))
+            assert got.valid == reference_valid(task, steps, hidden, strict=False), sorted(hidden)
+        assert list(runs.values()) == [1]
+
+    run()
 
 
 @pytest.mark.parametrize("direct", [True, False])

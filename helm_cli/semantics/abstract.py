@@ -207,11 +207,15 @@ class AbstractChecker:
             actions = tuple(actions)  # kept by identity with its formula: must not change
         memo = self._memo(actions, lam)
         if not lam and (not c.fond or memo.deterministic):  # the robot's model: a progression
-            if is_valid(c, actions, Semantics.NOOP):
-                return ModelCheck(Verdict.VALID, "progression")
-            return ModelCheck(
-                Verdict.INVALID, "progression", lambda: self._noop_failure(actions, lam)
-            )
+            if memo.robot is None:  # asked by 𝕄_min and again by the search
+                memo.robot = (
+                    ModelCheck(Verdict.VALID, "progression")
+                    if is_valid(c, actions, Semantics.NOOP)
+                    else ModelCheck(
+                        Verdict.INVALID, "progression", lambda: self._noop_failure(actions, lam)
+                    )
+                )
+            return memo.robot
         formula = memo.formula
         probed = False
         if formula is not None and formula.covers(lam):

@@ -32,6 +32,8 @@ C_ADD_CLAUSE = "minisat22_add_cl"  # python-sat's C function behind Minisat22.ad
 if TYPE_CHECKING:
     from pysat.solvers import Minisat22
 
+    from helm_cli.semantics.abstract import ModelCheck
+
 
 class PlanFormula:
     """The plan's formula over the models whose hidden predicates (among those it reads) lie in
@@ -277,15 +279,17 @@ def clause_adder(solver: Minisat22) -> tuple[Callable[[object, list[int]], objec
 
 class PlanMemo:
     """What a checker keeps about one immutable plan: whether any of its steps is
-    non-deterministic, the widest model it was asked about (so the formula is built once for
-    every model the caller will ask about), and that formula."""
+    non-deterministic, its verdict in the robot's model, the widest model it was asked about
+    (so the formula is built once for every model the caller will ask about), and that
+    formula."""
 
-    __slots__ = ("_deterministic", "actions", "formula", "widest")
+    __slots__ = ("_deterministic", "actions", "formula", "robot", "widest")
 
     def __init__(self, actions: tuple[GroundAction, ...]) -> None:
         self.actions = actions
         self.widest = 0
         self.formula: PlanFormula | None = None
+        self.robot: ModelCheck | None = None  # the verdict in the robot's model, once made
         self._deterministic: bool | None = None
 
     @property
