@@ -41,18 +41,10 @@ class GroundAction:
     # conditional effects whose condition is not certainly true after grounding
     condition: Node | None = None
     effects: tuple[GroundEffect, ...] = ()
-    # the atoms of pre_pos, pre_neg, add and delete (the add wins), listed once from the
-    # masks: the SAT encoding walks them for every step of every plan it encodes
-    atoms: AtomLists = field(init=False, compare=False, repr=False)
-
-    def __post_init__(self) -> None:
-        listed = (
-            tuple(bits(self.pre_pos)),
-            tuple(bits(self.pre_neg)),
-            tuple(bits(self.add)),
-            tuple(bits(self.delete & ~self.add)),
-        )
-        object.__setattr__(self, "atoms", listed)
+    # the atoms of pre_pos, pre_neg, add and delete (the add wins) as lists, derived from the
+    # masks by :func:`listed_atoms` when the SAT encoding first meets the action (it walks them
+    # for every step of every plan it encodes; most actions never reach it)
+    atoms: AtomLists | None = field(init=False, default=None, compare=False, repr=False)
 
     @property
     def adl(self) -> bool:
@@ -383,3 +375,17 @@ def compile_plan_file(
 ) -> tuple[tuple[GroundAction, ...], float | None]:
     """Read, check and compile the plan in ``path``: its ground actions and declared cost."""
     return compile_plan_text(compiled, read_text(path, "plan"), path)
+
+
+def listed_atoms(action: GroundAction) -> AtomLists:
+    """``action.atoms``, listed on first use (a cache of what the masks say)."""
+    listed = action.atoms
+    if listed is None:
+        listed = (
+            tuple(bits(action.pre_pos)),
+            tuple(bits(action.pre_neg)),
+            tuple(bits(action.add)),
+            tuple(bits(action.delete & ~action.add)),
+        )
+        object.__setattr__(action, "atoms", listed)
+    return listed

@@ -23,7 +23,7 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 from typing import TYPE_CHECKING
 
-from helm_cli.compiling.compiled import CompiledTask, GroundAction
+from helm_cli.compiling.compiled import CompiledTask, GroundAction, listed_atoms
 from helm_cli.compiling.masks import bits
 
 TRUE, FALSE = 1, -1  # variable 1 is asserted
@@ -119,7 +119,7 @@ class PlanFormula:
         values, get, clause, handle = self._values, self._values.get, self._add, self._handle
         true, top = self._true, self._top
         for a, add, delete in reversed(kept):  # kept runs backwards
-            pos, neg, adds, deletes = a.atoms
+            pos, neg, adds, deletes = a.atoms or listed_atoms(a)
             chosen = selectors.get(a.pre_predicates)
             if chosen is None:
                 chosen = selectors[a.pre_predicates] = [
