@@ -41,7 +41,7 @@ class GroundAction:
     # conditional effects whose condition is not certainly true after grounding
     condition: Node | None = None
     effects: tuple[GroundEffect, ...] = ()
-    # the atoms of pre_pos, pre_neg, add and delete (the add wins) as lists, derived from the
+    # the atoms of pre_pos, pre_neg, add and delete (the add wins), listed from the
     # masks by :func:`listed_atoms` when the SAT encoding first meets the action (it walks them
     # for every step of every plan it encodes; most actions never reach it)
     atoms: AtomLists | None = field(init=False, default=None, compare=False, repr=False)
