@@ -44,6 +44,19 @@ def shuffled_nodes(compiled: CompiledTask, rng: object) -> list[frozenset[str]]:
     return nodes
 
 
+def agrees_with_brute_force(
+    checker: AbstractChecker,
+    case: GuardedCase,
+    actions: tuple[GroundAction, ...],
+    nodes: list[frozenset[str]],
+) -> None:
+    """The checker's verdict in each node, in the order given, is the brute force's."""
+    task, steps = case
+    for hidden in nodes:
+        got = checker.check(actions, checker.compiled.predicate_mask(hidden))
+        assert got.valid == reference_valid(task, steps, hidden, strict=False), sorted(hidden)
+
+
 @settings(max_examples=300, deadline=None)
 @given(random_tasks(max_predicates=4, max_actions=5), long_plans)
 def test_one_formula_equals_the_checker_and_brute_force_in_every_node(
@@ -186,12 +199,9 @@ def test_a_probe_that_runs_out_falls_back_exactly(monkeypatch: pytest.MonkeyPatc
     @settings(max_examples=200, deadline=None, database=None)
     @given(guarded_cases(), st.randoms())
     def run(case: GuardedCase, rng: object) -> None:
-        task, steps = case
         compiled, actions = compiled_case(case)
         checker = AbstractChecker(compiled, Semantics.NOOP, belief_limit=0)
-        for hidden in shuffled_nodes(compiled, rng):
-            got = checker.check(actions, compiled.predicate_mask(hidden))
-            assert got.valid == reference_valid(task, steps, hidden, strict=False), sorted(hidden)
+        agrees_with_brute_force(checker, case, actions, shuffled_nodes(compiled, rng))
 
     run()
     assert calls["probe"] >= 5 and calls["full"] >= 5, calls
@@ -213,13 +223,11 @@ def test_the_robots_verdict_is_made_once_per_plan(monkeypatch: pytest.MonkeyPatc
     @settings(max_examples=100, deadline=None, database=None)
     @given(guarded_cases(), st.randoms())
     def run(case: GuardedCase, rng: object) -> None:
-        task, steps = case
         compiled, actions = compiled_case(case)
         checker = AbstractChecker(compiled, Semantics.NOOP)
         runs.clear()
-        for hidden in [frozenset(), *shuffled_nodes(compiled, rng), frozenset()]:
-            got = checker.check(actions, compiled.predicate_mask(hidden))
-            assert got.valid == reference_valid(task, steps, hidden, strict=False), sorted(hidden)
+        nodes = [frozenset(), *shuffled_nodes(compiled, rng), frozenset()]
+        agrees_with_brute_force(checker, case, actions, nodes)
         assert list(runs.values()) == [1]
 
     run()
