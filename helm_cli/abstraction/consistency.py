@@ -131,7 +131,7 @@ def minimal_abstraction_set(
     kept: list[Foil] = []
     per_level: dict[str, dict[int, ModelCheck]] = {}
     nodes = list(lattice.nodes()) if lattice.levels is not None else [lattice.top]
-    for foil in foils:
+    for foil in given:
         concrete = checker.check(foil.actions, 0)
         report = _concrete_report(foil, concrete)
         if report is None:
